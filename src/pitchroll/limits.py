@@ -1,0 +1,60 @@
+"""Size limits checked before arrays are allocated, so that a huge or hostile input is refused
+with one line instead of exhausting memory.
+
+Each limit names what it bounds; :func:`check_samples` and friends raise the project's
+errors with the size the request would take and the limit. The limits are generous for real
+profiler data (a 2^24-sample track is 840 km at 5 cm) and small enough that the working set
+of a solve (a few arrays of that length) fits in a few GiB.
+"""
+
+from __future__ import annotations
+
+import math
+
+from pitchroll.errors import OptionError, ProfileError
+
+#: Samples per track of a profile, read, resampled or synthesized [-] (2^24).
+MAX_SAMPLES_PER_TRACK = 2**24
+#: Points of a sweep grid (product of all axes) [-].
+MAX_GRID_POINTS = 10**6
+#: Size of a profile or vehicle file read into memory [bytes] (2 GiB).
+MAX_FILE_BYTES = 2 * 1024**3
+#: Size of a vehicle or fleet TOML file [bytes] (1 MiB).
+MAX_TOML_BYTES = 1024**2
+
+
+def _bytes(n: float) -> str:
+    for unit in ("bytes", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if n < 1024 or unit == "PiB":
+            return f"{n:.3g} {unit}"
+        n /= 1024
+    return f"{n:.3g} PiB"  # pragma: no cover
+
+
+def check_samples(n: float, what: str, error: type[Exception] = ProfileError) -> int:
+    """Refuse more than :data:`MAX_SAMPLES_PER_TRACK` samples (or a non-finite count).
+
+    Parameters
+    ----------
+    n : float
+        Samples the request would make.
+    what : str
+        What makes them, for the message (e.g. ``"road.csv: resampling to dx = 1e-6 m"``).
+    """
+    if not math.isfinite(n) or n > MAX_SAMPLES_PER_TRACK:
+        size = "an unbounded number of" if not math.isfinite(n) else f"{n:.3g}"
+        need = "" if not math.isfinite(n) else f" ({_bytes(8.0 * n)} per track)"
+        raise error(
+            f"{what} would make {size} samples per track{need}; the limit is "
+            f"{MAX_SAMPLES_PER_TRACK} samples per track"
+        )
+    return int(n)
+
+
+def check_grid(n: float, what: str = "the sweep grid") -> int:
+    """Refuse a parameter grid of more than :data:`MAX_GRID_POINTS` points."""
+    if not math.isfinite(n) or n > MAX_GRID_POINTS:
+        raise OptionError(
+            f"{what} has {n:.3g} points; the limit is {MAX_GRID_POINTS} points in all"
+        )
+    return int(n)

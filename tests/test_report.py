@@ -115,10 +115,14 @@ def test_failed_report_leaves_nothing(tmp_path):
 def test_report_replaces_an_earlier_report(report, tmp_path):
     out = tmp_path / "again"
     write_report([bundled_profile("michalsorel_profile_1")], "seed-truck-axle", out, **FAST)
-    (out / "stale.csv").write_text("old", encoding="utf-8")
-    write_report([bundled_profile("michalsorel_profile_1")], "seed-truck-axle", out, **FAST)
-    assert not (out / "stale.csv").exists() and (out / "index.html").exists()
-    assert [p.name for p in tmp_path.iterdir()] == ["again"]
+    (out / "notes.csv").write_text("mine", encoding="utf-8")  # not the report's: kept
+    renamed = tmp_path / "road_b.txt"
+    renamed.write_bytes(bundled_profile("michalsorel_profile_1").read_bytes())
+    write_report([renamed], "seed-truck-axle", out, **FAST)
+    assert (out / "notes.csv").read_text(encoding="utf-8") == "mine"
+    assert (out / "forces_road_b.csv").exists()  # the new report's files replace the old's
+    assert not (out / "forces_michalsorel_profile_1.csv").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["again", "road_b.txt"]
 
 
 def test_cli_report_and_bad_input(tmp_path):

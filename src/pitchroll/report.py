@@ -11,9 +11,11 @@ quarter car), then writes into one folder
   ``roughness.csv`` and ``statistics.csv`` with the tables.
 
 The folder is written atomically: everything goes into a temporary folder beside the
-target, which is moved into place only when the whole report succeeded. A failed run
-leaves no trace. An existing target is replaced only if it is empty or an earlier
-pitchroll report (it holds :data:`MARKER`).
+target, which is moved into place only when the whole report succeeded
+(:func:`pitchroll.export.publish_folder`). A failed run leaves no trace. An existing
+target is used only if it is empty or an earlier pitchroll report (it holds
+:data:`MARKER`, the manifest of the files the report wrote); files someone else put
+there are kept. The output folder is checked before anything is computed.
 """
 
 from __future__ import annotations
@@ -22,10 +24,8 @@ import base64
 import html
 import io
 import math
-import os
 import re
 import shutil
-import tempfile
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -36,13 +36,20 @@ import numpy as np
 
 from pitchroll import boundary as bnd
 from pitchroll.errors import OptionError, ProfileError
+from pitchroll.export import (
+    FOLDER_MANIFEST,
+    check_output_folder,
+    check_outputs,
+    make_temporary_folder,
+    publish_folder,
+)
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
 from pitchroll.vehicle import Vehicle
 
 ReportBoundary = Literal["auto", "closed", "lead-in", "periodic"]
-#: File that marks a folder as a pitchroll report (so that it may be replaced).
-MARKER = ".pitchroll-report"
+#: File that marks a folder as a pitchroll report and lists the files it wrote.
+MARKER = FOLDER_MANIFEST
 #: Default contact spacing l of the bicycle (pitch) model in the tables [m].
 DEFAULT_SPACING_M = 5.0
 #: Default beta values of the beta sweeps [-] (dense near 0, where the effect lives).
@@ -143,6 +150,7 @@ def write_report(
     from pitchroll.vehicle import load_vehicle
 
     target = Path(out_dir)
+    check_outputs(folders=[("--out", target)], inputs=[Path(str(p)) for p in profile_paths])
     _check_target(target)
     if not (isinstance(speed_m_s, (int, float)) and math.isfinite(speed_m_s) and speed_m_s > 0):
         raise OptionError(f"speed must be a number > 0 m/s, got {speed_m_s!r}")
@@ -171,49 +179,26 @@ def write_report(
         roads.append(_analyze_road(name, profile, car, float(speed_m_s), spacing_m, betas,
                                    spacings, boundary, trim_flat, spikes))
 
-    parent = target.parent if str(target.parent) else Path(".")
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
+    tmp = make_temporary_folder(target)
     try:
         _write_all(tmp, roads, car, float(speed_m_s), spacing_m, betas, boundary, title)
-        (tmp / MARKER).write_text("pitchroll report\n", encoding="utf-8")
-        tmp.chmod(0o755)  # mkdtemp makes it private
-        _move_into_place(tmp, target)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    publish_folder(tmp, target, kind="report")
     return target / "index.html"
 
 
 # ------------------------------------------------------------------------ computing
 def _check_target(target: Path) -> None:
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        raise OptionError(f"{target}: the folder {parent} does not exist")
-    if target.exists():
-        if not target.is_dir():
-            raise OptionError(f"{target}: exists and is not a folder; give a report folder")
-        if any(target.iterdir()) and not (target / MARKER).exists():
-            raise OptionError(
-                f"{target}: folder exists, is not empty and is not a pitchroll report; "
-                "choose another output folder"
-            )
+    """Refuse a report folder that exists and is neither empty nor an earlier report."""
+    check_output_folder(target)
 
 
 def _move_into_place(tmp: Path, target: Path) -> None:
-    """Replace `target` by `tmp` (both in the same folder), keeping the old one until done."""
-    old: Path | None = None
-    if target.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=tmp.parent))
-        old.rmdir()
-        os.replace(target, old)
-    try:
-        os.replace(tmp, target)
-    except BaseException:
-        if old is not None:
-            os.replace(old, target)
-        raise
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+    """Move the finished folder `tmp` to `target`: :func:`pitchroll.export.publish_folder`
+    (files in `target` that pitchroll did not write are kept)."""
+    publish_folder(tmp, target, kind="report")
 
 
 def _slug(text: str) -> str:

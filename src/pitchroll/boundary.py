@@ -203,6 +203,44 @@ def setup(
     else:
         tracks = profile.elevation_m[:1]
     check_spacing(profile, spacing_m)
+    lead = 0.0
+    if boundary == "lead-in":
+        if lead_in_m is None:
+            lead = settle_distance_m(vehicle, model, speed_m_s, LEAD_IN_DECAY)
+            if model == "bicycle" and spacing_m is not None:
+                lead += spacing_m
+        else:
+            lead = float(lead_in_m)
+    return condition(profile, tracks, model=model, boundary=boundary, lead_m=lead,
+                     spacing_m=spacing_m)
+
+
+def condition(
+    profile: RoadProfile,
+    tracks: NDArray[np.float64],
+    *,
+    model: str,
+    boundary: str,
+    lead_m: float = 0.0,
+    spacing_m: float | None = None,
+) -> Setup:
+    """Condition the input `tracks` (rows of ``profile.elevation_m``) for `boundary`.
+
+    The step every model shares, after its own checks: :func:`setup` for the two-contact
+    models, :mod:`pitchroll.multibody` for whole vehicles (any number of tracks).
+
+    Parameters
+    ----------
+    profile : RoadProfile
+        The profile the tracks come from (grid, source).
+    tracks : ndarray, shape (n_inputs, n)
+        The tracks the model drives on [m].
+    model, boundary : str
+    lead_m : float
+        For ``lead-in``: the distance excluded from the statistics [m].
+    spacing_m : float, optional
+        Recorded in the set-up (bicycle model).
+    """
     steps: list[str] = []
     first = 0
     lead = 0.0
@@ -213,12 +251,7 @@ def setup(
         tracks = detrended - detrended[:, :1]
         steps.append("grade removed (least-squares line per track)")
         steps.append("offset to start at 0 (vehicle starts in static equilibrium)")
-        if lead_in_m is None:
-            lead = settle_distance_m(vehicle, model, speed_m_s, LEAD_IN_DECAY)
-            if model == "bicycle" and spacing_m is not None:
-                lead += spacing_m
-        else:
-            lead = float(lead_in_m)
+        lead = float(lead_m)
         if lead >= profile.length_m or profile.n_samples - math.ceil(lead / profile.dx_m) < 16:
             raise ProfileError(
                 f"{profile.source}: the profile ({profile.length_m:g} m) is not longer than "

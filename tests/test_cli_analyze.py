@@ -319,9 +319,10 @@ def test_bad_lead_in_and_alpha(tmp_path: Path, extra: list[str], needle: str) ->
     assert_clean_failure(code, out, err, needle)
 
 
-def test_envelope_option_filters_and_is_recorded(tmp_path: Path) -> None:
-    """--envelope applies the tire-envelopment moving average (recorded); it can only lower
-    std(dF/dt) of a rough road, and equals RoadProfile.envelope through the library."""
+def test_envelope_is_replaced_by_footprint(tmp_path: Path) -> None:
+    """--envelope is gone with a clear message; --footprint sets every contact's footprint,
+    is recorded in the JSON, can only lower std(dF/dt) of a rough road, and equals the
+    library's footprint_m."""
     from pitchroll.io import read_profile
     from pitchroll.spectral import analyze
     from pitchroll.vehicle import preset
@@ -329,25 +330,28 @@ def test_envelope_option_filters_and_is_recorded(tmp_path: Path) -> None:
     road = two_track_csv(tmp_path / "road.csv", n=3000, dx=0.02)
     base = ["analyze", str(road), "--model", "axle", "--speed", "30", "--json",
             "--boundary", "periodic"]
-    raw = json.loads(run(base)[1])
     code, out, err = run([*base, "--envelope", "0.25"])
-    assert code == 0, err
-    env = json.loads(out)
-    assert any(c.startswith("tire envelope: ") for c in env["conditioning"])
-    assert env["rdf_std"][0] < raw["rdf_std"][0]
-    lib = analyze(read_profile(road).envelope(0.25), preset("seed-truck-axle"), "axle",
-                  30 / 3.6, boundary="periodic")
-    np.testing.assert_allclose(env["dlc"], lib.dlc, rtol=1e-12)
-    code, out, err = run([*base, "--envelope", "0"])
-    assert_clean_failure(code, out, err, "--envelope")
+    assert_clean_failure(code, out, err, "--footprint")
+    point = json.loads(run([*base, "--footprint", "0"])[1])
+    assert point["footprint_m"] == [0.0, 0.0]
+    default = json.loads(run(base)[1])
+    assert default["footprint_m"] == [0.25, 0.25]
+    assert default["rdf_std"][0] < point["rdf_std"][0]
+    lib = analyze(read_profile(road), preset("seed-truck-axle"), "axle", 30 / 3.6,
+                  boundary="periodic", footprint_m=0.1)
+    mid = json.loads(run([*base, "--footprint", "0.1"])[1])
+    np.testing.assert_allclose(mid["dlc"], lib.dlc, rtol=1e-12)
+    for bad in ("-0.1", "nan", "3", "x"):
+        code, out, err = run([*base, "--footprint", bad])
+        assert_clean_failure(code, out, err, "--footprint")
 
 
 def test_options_that_do_not_apply_are_warned_about(michalsorel_path: Path) -> None:
     base = ["analyze", str(michalsorel_path), "--model", "quarter", "--speed", "80",
             "--spikes", "keep"]
-    code, _, err = run([*base, "--crg-offsets", "0.5,-0.5", "--envelope", "0.2"])
+    code, _, err = run([*base, "--crg-offsets", "0.5,-0.5"])
     assert code == 0
-    assert "--crg-offsets applies to OpenCRG" in err and "nothing to average" in err
+    assert "--crg-offsets applies to OpenCRG" in err
     from conftest import real_file
 
     crg = str(real_file("opencrg-belgian-block", "belgian_block.crg"))

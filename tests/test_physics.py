@@ -141,16 +141,21 @@ def test_seed_truck_findings_on_real_profile(michalsorel) -> None:  # type: igno
 
 def test_seed_truck_roll_on_measured_two_track_surface() -> None:
     """The axle (roll) model on the one real two-track surface: the Belgian block (10 m,
-    tire-enveloped, periodic, 5 km/h). DLC at beta = 0 is far above its level at 0.03."""
+    periodic, 5 km/h). With the paper's point contact, DLC at beta = 0 is far above its
+    level at 0.03 (the paper's finding; measured 2.08 / 0.67 and 1.97 / 0.55). Through the
+    default 0.25 m tire footprint that growth is gone (measured 0.244 / 0.232 and
+    0.256 / 0.255): on this stone surface it is carried by wavelengths shorter than a tire's
+    contact patch, which a real tire bridges."""
     from conftest import real_file
     from pitchroll.io import read_profile
 
-    road = read_profile(real_file("opencrg-belgian-block", "belgian_block.crg"))
-    road = road.detrend().envelope()
-    res = run_sweep([road], TRUCK, "axle", [5 / 3.6], {"beta": [0.0, 0.03]},
-                    boundary="periodic")
-    dlc = res.dlc[0, 0]
-    assert np.all(dlc[0] > 1.5 * dlc[1])  # measured: 0.468 / 0.256 and 0.434 / 0.239
+    road = read_profile(real_file("opencrg-belgian-block", "belgian_block.crg")).detrend()
+    point = run_sweep([road], TRUCK.with_values(tire_footprint=(0.0, 0.0)), "axle",
+                      [5 / 3.6], {"beta": [0.0, 0.03]}, boundary="periodic").dlc[0, 0]
+    assert np.all(point[0] > 1.5 * point[1])
+    tire = run_sweep([road], TRUCK, "axle", [5 / 3.6], {"beta": [0.0, 0.03]},
+                     boundary="periodic").dlc[0, 0]
+    assert np.all(tire[0] < 1.1 * tire[1])
 
 
 @pytest.mark.parametrize("n", [4096, 4095])

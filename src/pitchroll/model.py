@@ -53,7 +53,8 @@ class ModelParameters:
     """Vehicle parameters as arrays that broadcast against each other and against omega.
 
     Field names follow the paper's symbols (see ``docs/nomenclature.md``); all SI:
-    masses [kg], stiffnesses [N/m], damping [N s/m], alpha and beta [-].
+    masses [kg], stiffnesses [N/m], damping [N s/m], alpha and beta [-], and the tire
+    footprints ``footprint1``, ``footprint2`` [m] (:mod:`pitchroll.tire`).
     """
 
     sprung_mass: Array
@@ -69,6 +70,8 @@ class ModelParameters:
     c4: Array
     alpha: Array
     beta: Array
+    footprint1: Array
+    footprint2: Array
 
     @classmethod
     def from_vehicle(cls, vehicle: Vehicle) -> ModelParameters:
@@ -100,6 +103,8 @@ class ModelParameters:
             c4=col(lambda v: v.tire_damping[1]),
             alpha=col(lambda v: v.alpha),
             beta=col(lambda v: v.beta),
+            footprint1=col(lambda v: v.tire_footprint[0]),
+            footprint2=col(lambda v: v.tire_footprint[1]),
         )
 
     def take(self, index: Any) -> ModelParameters:
@@ -285,6 +290,22 @@ def slowest_decay_rate(vehicle: Vehicle, model: str) -> float:
     if rates.size == 0:
         return 0.0
     return float(rates.min())
+
+
+def wheel_hop_hz(vehicle: Vehicle, model: str) -> float:
+    """Highest undamped natural frequency of the model [Hz]: its wheel hop.
+
+    Used by the bandwidth rule (:mod:`pitchroll.bandwidth`).
+    """
+    from pitchroll.bandwidth import wheel_hop_hz as highest
+
+    if model == "quarter":
+        ms = (1.0 - vehicle.alpha) * vehicle.sprung_mass
+        k1, k2 = vehicle.suspension_stiffness[0], vehicle.tire_stiffness[0]
+        return highest(np.diag([vehicle.unsprung_mass[0], ms]),
+                       np.array([[k1 + k2, -k1], [-k1, k1]]))
+    mat = matrices(vehicle)
+    return highest(mat["M"], mat["K"])
 
 
 def beta_rational_coefficients(

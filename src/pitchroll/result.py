@@ -8,7 +8,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-
 #: Contact labels of the two-contact models, used by every output (``docs/nomenclature.md``).
 CONTACT_LABELS: dict[str, tuple[str, ...]] = {
     "axle": ("left", "right"),

@@ -31,6 +31,7 @@ from pitchroll import boundary as bnd
 from pitchroll.model import ModelParameters, axle_response, quarter_response
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
+from pitchroll.tire import footprint_factor
 from pitchroll.vehicle import Vehicle
 
 CArray = NDArray[np.complex128]
@@ -118,19 +119,42 @@ def force_spectra(
     model = road.setup.model
     kappa = road.kappa_rad_per_m
     omega = kappa * speed_m_s
-    z1 = road.spectra[0]
+    z1, z2 = contact_inputs(road, params, spacing_m)
     if model == "quarter":
         return np.asarray(quarter_response(omega, params) * z1)[np.newaxis]
     h11, h12, h21, h22 = axle_response(omega, params)
+    return np.stack(np.broadcast_arrays(h11 * z1 + h12 * z2, h21 * z1 + h22 * z2))
+
+
+def contact_inputs(
+    road: RoadSpectrum, params: ModelParameters, spacing_m: float | None = None
+) -> tuple[CArray, CArray]:
+    """The elevation spectra each contact feels: its track, delayed and seen through its
+    tire footprint.
+
+    Contact 2 of the bicycle model follows contact 1 at l on the same track:
+    ``Z_2 = Z_1 exp(-i kappa l)`` (paper Eq 16's factor). Each contact's input is
+    multiplied by its footprint's transfer ``sinc(kappa L / 2)`` (:mod:`pitchroll.tire`),
+    exactly and independently of dx; ``L = 0`` is the paper's point contact.
+
+    Returns
+    -------
+    z1, z2 : ndarray (complex), broadcast against the parameters
+        Inputs of contacts 1 and 2 [m] (z2 is z1's for the quarter car, unused there).
+    """
+    model = road.setup.model
+    kappa = road.kappa_rad_per_m
+    z = road.spectra[0]
+    z1 = z * footprint_factor(kappa, params.footprint1)
+    if model == "quarter":
+        return z1, z1
     if model == "axle":
         z2 = road.spectra[1]
-        return np.stack(np.broadcast_arrays(h11 * z1 + h12 * z2, h21 * z1 + h22 * z2))
-    if spacing_m is None:
-        raise ValueError("bicycle model needs spacing_m")
-    delay = np.exp(-1j * kappa * spacing_m)  # contact 2 at x - l: Z_2 = Z_1 exp(-i kappa l)
-    return np.stack(
-        np.broadcast_arrays((h11 + h12 * delay) * z1, (h21 + h22 * delay) * z1)
-    )
+    else:
+        if spacing_m is None:
+            raise ValueError("bicycle model needs spacing_m")
+        z2 = z * np.exp(-1j * kappa * spacing_m)
+    return z1, z2 * footprint_factor(kappa, params.footprint2)
 
 
 def statistics(
@@ -193,6 +217,7 @@ def analyze(
     boundary: str = bnd.DEFAULT_BOUNDARY,
     lead_in_m: float | None = None,
     histories: bool = True,
+    footprint_m: float | None = None,
 ) -> Result:
     """Dynamic pavement forces by the spectral method.
 
@@ -206,17 +231,26 @@ def analyze(
         Speed [m/s].
     spacing_m : float, optional
         Contact spacing l [m], bicycle model only.
-    boundary : {"lead-in", "periodic"}
-        See :mod:`pitchroll.boundary`.
+    boundary : {"closed", "lead-in", "periodic"}
+        See :mod:`pitchroll.boundary`. ``periodic`` with ``footprint_m=0`` is the seed
+        paper's method exactly.
     lead_in_m : float, optional
         Override the lead-in excluded from the statistics [m].
     histories : bool
         Keep force and rate histories in the result.
+    footprint_m : float, optional
+        Tire footprint length for every contact [m] (:mod:`pitchroll.tire`); default the
+        vehicle's ``tire_footprint`` (0.25 m unless the vehicle says otherwise); 0 is the
+        paper's point contact.
 
     Returns
     -------
     Result
+        With the footprint used, the band covered, and the lift-off check of the
+        linear answer (``lift_off_fraction``); band-limited profiles and lift-off are
+        warned about (:mod:`pitchroll.warn`) and recorded in ``warnings``.
     """
+    vehicle = with_footprint(vehicle, footprint_m)
     st = bnd.setup(
         profile, vehicle, model, speed_m_s, spacing_m=spacing_m, boundary=boundary,
         lead_in_m=lead_in_m,
@@ -229,8 +263,23 @@ def analyze(
     f_std, r_std, f_hist, r_hist = statistics(
         road, forces, speed_m_s, st.first_sample, histories=histories
     )
+    if f_hist is None:  # the lift-off check needs the force over the window
+        check = np.fft.irfft(forces, n=road.n_fft, axis=-1)[..., : road.n_data]
+        check = check[..., st.first_sample:]
+    else:
+        check = f_hist
     return make_result("spectral", st, vehicle, speed_m_s, f_std, r_std, f_hist, r_hist,
-                       profile.history)
+                       profile.history, check_force_N=check)
+
+
+def with_footprint(vehicle: Vehicle, footprint_m: float | None) -> Vehicle:
+    """The vehicle with every tire's footprint set to `footprint_m` [m] (None: unchanged)."""
+    if footprint_m is None:
+        return vehicle
+    from pitchroll.tire import check_footprint
+
+    length = check_footprint(footprint_m, "footprint_m")
+    return vehicle.with_values(tire_footprint=(length, length))
 
 
 def make_result(
@@ -243,9 +292,48 @@ def make_result(
     f_hist: NDArray[np.float64] | None,
     r_hist: NDArray[np.float64] | None,
     history: tuple[str, ...],
+    *,
+    check_force_N: NDArray[np.float64] | None = None,
+    lift_off_fraction: NDArray[np.float64] | None = None,
+    warn: bool = True,
 ) -> Result:
-    """Assemble a :class:`Result` (shared with the time-domain solver)."""
+    """Assemble a :class:`Result` (shared by every solver of the two-contact models).
+
+    Records the footprint, the band covered and the vehicle's wheel-hop frequency, and
+    checks the answer: when the profile is too coarse for the speed
+    (:func:`pitchroll.bandwidth.is_band_limited`) or, for a linear solver, when the total
+    tire force (static + dynamic, `check_force_N` or the histories) drops to zero or below
+    anywhere in the window, it warns in one line and records the warning.
+    """
+    from pitchroll import bandwidth as bw
+    from pitchroll import tire
+    from pitchroll.model import wheel_hop_hz
+    from pitchroll.result import CONTACT_LABELS
+    from pitchroll.warn import emit
+
     x = np.asarray(st.x0_m + st.dx_m * np.arange(st.first_sample, st.n_samples), dtype=float)
+    static: NDArray[np.float64] = np.array(
+        vehicle.static_loads(st.model), dtype=float)  # type: ignore[arg-type]
+    n_contacts = static.size
+    footprint = tuple(float(f) for f in vehicle.tire_footprint[:n_contacts])
+    hop = wheel_hop_hz(vehicle, st.model)
+    notes: list[str] = []
+    band_hz = tire.bandwidth_hz(speed_m_s, st.dx_m)
+    if bw.is_band_limited(band_hz, hop, st.dx_m, min(footprint)):
+        notes.append(bw.message(st.source, st.dx_m, speed_m_s, band_hz, hop))
+    force_for_check = check_force_N if check_force_N is not None else f_hist
+    if lift_off_fraction is None and force_for_check is not None:
+        lift_off_fraction = tire.lift_off_fraction(static, force_for_check)
+        if np.any(lift_off_fraction > 0):
+            labels = CONTACT_LABELS[st.model]
+            shares = ", ".join(f"{label} {share:.2%}" for label, share
+                               in zip(labels, lift_off_fraction, strict=True))
+            notes.append(
+                f"{st.source}: the wheels leave the road at {speed_m_s * 3.6:.4g} km/h "
+                f"({shares} of the time): the linear model pulls on the road there; use "
+                "--solver nonlinear"
+            )
+    recorded = tuple(emit(n) if warn else n for n in notes)
     return Result(
         solver=solver,
         model=st.model,
@@ -253,7 +341,7 @@ def make_result(
         speed_m_s=float(speed_m_s),
         spacing_m=st.spacing_m,
         vehicle=vehicle,
-        static_load_N=np.array(vehicle.static_loads(st.model)),  # type: ignore[arg-type]
+        static_load_N=static,
         force_std_N=np.asarray(f_std, dtype=float),
         rate_std_N_per_s=np.asarray(r_std, dtype=float),
         window_m=(float(x[0]), float(x[-1])),
@@ -263,4 +351,14 @@ def make_result(
         source=st.source,
         conditioning=(*history, *st.steps),
         lead_in_m=st.lead_in_m,
+        contact_labels=CONTACT_LABELS[st.model],
+        contact_offset_m=(0.0,) if st.model == "quarter" else
+        (0.0, float(st.spacing_m or 0.0)),
+        contact_track=(1,) if st.model == "quarter" else
+        ((1, 2) if st.model == "axle" else (1, 1)),
+        footprint_m=footprint,
+        dx_m=float(st.dx_m),
+        wheel_hop_hz=hop,
+        lift_off_fraction=lift_off_fraction,
+        warnings=recorded,
     )

@@ -390,9 +390,10 @@ def _beta_coefficients(
 ) -> tuple[NDArray[np.complex128], ...]:
     """Beta-independent coefficients of one parameter set (see
     :func:`pitchroll.model.beta_rational_coefficients`), flattened to (n_freq,)."""
+    from pitchroll.spectral import contact_inputs
+
     kappa = road.kappa_rad_per_m
-    z1 = road.spectra[0]
-    z2 = road.spectra[1] if road.setup.model == "axle" else z1 * np.exp(-1j * kappa * spacing)
+    z1, z2 = contact_inputs(road, p, spacing)
     coeffs = beta_rational_coefficients(kappa * speed, p, z1, z2)
     return tuple(np.ravel(c) for c in coeffs)
 

@@ -30,7 +30,8 @@ from pitchroll.errors import OptionError
 from pitchroll.model import matrices, state_space
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
-from pitchroll.spectral import make_result
+from pitchroll.spectral import make_result, with_footprint
+from pitchroll.tire import filter_tracks
 from pitchroll.vehicle import Vehicle
 
 
@@ -96,9 +97,15 @@ def simulate(
     boundary: str = bnd.DEFAULT_BOUNDARY,
     lead_in_m: float | None = None,
     histories: bool = True,
+    footprint_m: float | None = None,
 ) -> Result:
     """Dynamic pavement forces by time-domain simulation (same arguments as
     :func:`pitchroll.spectral.analyze`).
+
+    The footprint is applied to each contact's input samples by
+    :func:`pitchroll.tire.filter_tracks`, the same operation the spectral solver applies
+    to the spectrum (on the loop for ``periodic``/``closed``, on the zero-extended record
+    for ``lead-in``, as the spectral solver's pad extends it).
 
     Raises
     ------
@@ -106,6 +113,7 @@ def simulate(
         For beta = 0 with a two-contact model: the rotational mass matrix is singular;
         the spectral solver handles that limit exactly.
     """
+    vehicle = with_footprint(vehicle, footprint_m)
     st = bnd.setup(
         profile, vehicle, model, speed_m_s, spacing_m=spacing_m, boundary=boundary,
         lead_in_m=lead_in_m,
@@ -120,6 +128,7 @@ def simulate(
     dx = st.dx_m
     h = dx / speed_m_s
     periodic = st.periodic
+    footprints = vehicle.tire_footprint
     tracks = st.tracks
     n_before = int(np.ceil((spacing_m or 0.0) / dx)) + 8  # flat road ahead of the start
 
@@ -131,16 +140,30 @@ def simulate(
         return CubicSpline(dx * np.arange(-n_before, n),
                            np.concatenate([np.zeros(n_before), values]))
 
+    def felt(row: NDArray[np.float64], footprint: float) -> NDArray[np.float64]:
+        """The track as the tire feels it (footprint filter)."""
+        if footprint <= 0:
+            return row
+        if periodic:
+            return filter_tracks(row[None, :], dx, footprint)[0]
+        # as the spectral solver's zero pad: filter the record extended by its return to 0
+        extra = int(np.ceil((bnd.RAMP_M + footprint) / dx)) + 16
+        longer = bnd.extend(row[None, :], n + extra, dx)
+        return filter_tracks(longer, dx, footprint)[0, :n]
+
     if model == "bicycle":
         assert spacing_m is not None
+        rear_track = felt(tracks[0], footprints[1])
         x_rear = dx * np.arange(n) - spacing_m  # contact 2 follows l behind contact 1
         if periodic:
-            rear = spline(tracks[0])(np.mod(x_rear, dx * n))
+            rear = spline(rear_track)(np.mod(x_rear, dx * n))
         else:
-            rear = np.where(x_rear < 0, 0.0, spline(tracks[0])(np.maximum(x_rear, 0.0)))
-        inputs = np.vstack([tracks[0], rear])
+            rear = np.where(x_rear < 0, 0.0, spline(rear_track)(np.maximum(x_rear, 0.0)))
+        inputs = np.vstack([felt(tracks[0], footprints[0]), rear])
+    elif model == "axle":
+        inputs = np.vstack([felt(tracks[0], footprints[0]), felt(tracks[1], footprints[1])])
     else:
-        inputs = tracks
+        inputs = felt(tracks[0], footprints[0])[None, :]
     # one cubic spline per contact's input: its pieces drive the exact cubic-hold recursion,
     # its derivatives give z' and z'' for the outputs
     splines = [spline(row) for row in inputs]

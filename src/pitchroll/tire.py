@@ -11,11 +11,11 @@ whose wavenumber transfer is exact and independent of the sampling interval:
 
     Z_L(kappa) = Z(kappa) sinc(kappa L / 2),   sinc(x) = sin(x) / x.
 
-The moving average of 250 mm is the tire-envelopment filter that ASTM E1926
-(IRI computation, section 8.2 and its Note on 250 mm) prescribes before the
-quarter-car simulation, the same base as the "tire bridging" filter of
-Sayers & Karamihas, *The Little Book of Profiling* (UMTRI, 1998), and of the order
-of a loaded truck tire's contact length (0.2-0.3 m). It is pitchroll's default
+The moving average of 250 mm is the smoothing that ASTM E1926 (IRI) applies to
+profiles sampled more finely than 250 mm before the golden-car simulation, to stand
+in for the tire's envelopment (also Sayers & Karamihas, *The Little Book of
+Profiling*, UMTRI 1998), and it is of the order of a loaded truck tire's contact
+length (0.2-0.3 m). It is pitchroll's default
 (:data:`DEFAULT_FOOTPRINT_M`); ``L = 0`` is the seed paper's point contact.
 
 Every solver sees the road through :func:`footprint_factor` applied to the
@@ -61,15 +61,16 @@ def check_footprint(value: Any, where: str = "--footprint") -> float:
     return number
 
 
-def footprint_factor(kappa_rad_per_m: ArrayLike, footprint_m: float) -> NDArray[np.float64]:
+def footprint_factor(kappa_rad_per_m: ArrayLike, footprint_m: ArrayLike) -> NDArray[np.float64]:
     """Wavenumber transfer of a moving-average footprint of length L.
 
     Parameters
     ----------
     kappa_rad_per_m : array_like
         Angular spatial frequency [rad/m].
-    footprint_m : float
-        Footprint length L [m]; 0 is a point contact (factor 1).
+    footprint_m : float or array_like
+        Footprint length L [m], broadcast against `kappa_rad_per_m`; 0 is a point
+        contact (factor 1).
 
     Returns
     -------
@@ -77,10 +78,9 @@ def footprint_factor(kappa_rad_per_m: ArrayLike, footprint_m: float) -> NDArray[
         ``sinc(kappa L / 2) = sin(kappa L / 2) / (kappa L / 2)`` [-] (1 at kappa = 0).
     """
     kappa = np.asarray(kappa_rad_per_m, dtype=float)
-    if footprint_m <= 0.0:
-        return np.ones_like(kappa)
-    # numpy's sinc is sin(pi x) / (pi x)
-    return np.asarray(np.sinc(kappa * footprint_m / (2.0 * np.pi)), dtype=float)
+    length = np.asarray(footprint_m, dtype=float)
+    # numpy's sinc is sin(pi x) / (pi x), exactly 1 at x = 0 (L = 0: the point contact)
+    return np.asarray(np.sinc(kappa * length / (2.0 * np.pi)), dtype=float)
 
 
 def filter_tracks(

@@ -28,6 +28,7 @@ FIELD_UNITS = {
     "suspension_damping": "N s/m",
     "tire_stiffness": "N/m",
     "tire_damping": "N s/m",
+    "tire_footprint": "m",
     "alpha": "-",
     "beta": "-",
 }
@@ -38,9 +39,14 @@ _PAIR_FIELDS = (
     "suspension_damping",
     "tire_stiffness",
     "tire_damping",
+    "tire_footprint",
 )
 _POSITIVE = ("sprung_mass", "unsprung_mass", "suspension_stiffness", "tire_stiffness")
-_NON_NEGATIVE = ("suspension_damping", "tire_damping")
+_NON_NEGATIVE = ("suspension_damping", "tire_damping", "tire_footprint")
+#: Longest tire footprint a vehicle may state [m] (:data:`pitchroll.tire.MAX_FOOTPRINT_M`).
+_MAX_FOOTPRINT_M = 2.0
+#: The default tire footprint [m] (:data:`pitchroll.tire.DEFAULT_FOOTPRINT_M`).
+_DEFAULT_FOOTPRINT_M = 0.25
 
 
 @dataclass(frozen=True)
@@ -61,6 +67,10 @@ class Vehicle:
         k_2, k_4 [N/m].
     tire_damping : (float, float)
         c_2, c_4 [N s/m].
+    tire_footprint : (float, float)
+        Length L of each tire's footprint [m]: the road is seen through a moving average
+        of this length (:mod:`pitchroll.tire`); 0 is the paper's point contact.
+        Default 0.25 m (ASTM E1926's envelopment base).
     alpha : float
         Position of the sprung mass's centre, as a fraction of the spacing l
         measured from contact 1 [-], in [0, 1].
@@ -76,6 +86,7 @@ class Vehicle:
     suspension_damping: tuple[float, float]
     tire_stiffness: tuple[float, float]
     tire_damping: tuple[float, float]
+    tire_footprint: tuple[float, float] = (_DEFAULT_FOOTPRINT_M, _DEFAULT_FOOTPRINT_M)
     alpha: float = 0.5
     beta: float = 1.0 / 12.0
     name: str = "vehicle"
@@ -171,6 +182,12 @@ def _validate(v: Vehicle, where: str) -> None:
                 raise VehicleError(f"{where}: field '{key}' must be > 0, got {x!r}")
             if key in _NON_NEGATIVE and x < 0:
                 raise VehicleError(f"{where}: field '{key}' must be >= 0, got {x!r}")
+    for x in v.tire_footprint:
+        if x > _MAX_FOOTPRINT_M:
+            raise VehicleError(
+                f"{where}: field 'tire_footprint' must lie in [0, {_MAX_FOOTPRINT_M:g}] m, "
+                f"got {x!r}"
+            )
     if not 0.0 <= v.alpha <= 1.0:
         raise VehicleError(f"{where}: field 'alpha' must lie in [0, 1], got {v.alpha!r}")
     if v.beta < 0.0:
@@ -267,7 +284,7 @@ def load_vehicle(path_or_preset: str | Path) -> Vehicle:
             f"{path}: unknown key(s) {sorted(unknown)} in [vehicle]; allowed: "
             f"{', '.join(field_names())}"
         )
-    required = allowed - {"name", "alpha", "beta"}
+    required = allowed - {"name", "alpha", "beta", "tire_footprint"}
     missing = required - set(table)
     if missing:
         raise VehicleError(f"{path}: missing key(s) {sorted(missing)} in [vehicle]")

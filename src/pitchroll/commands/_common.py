@@ -104,8 +104,34 @@ def model_options(func: F) -> F:
     )(func)
 
 
+def _remember_footprint(
+    ctx: click.Context, param: click.Parameter, value: str | None
+) -> None:
+    if value is None:
+        return
+    from pitchroll.tire import check_footprint
+
+    try:
+        ctx.meta["pitchroll.footprint"] = check_footprint(value)
+    except PitchrollError as exc:
+        raise click.BadParameter(str(exc).replace("--footprint ", "", 1)) from None
+
+
 def vehicle_file_option(func: F) -> F:
-    """``--vehicle``: a TOML file or a preset name."""
+    """``--vehicle`` (a TOML file or a preset name) and ``--footprint`` (the tire footprint
+    of every contact, kept in the click context and applied by
+    :func:`load_vehicle_with_overrides`, so every command that computes forces takes it
+    the same way)."""
+    func = click.option(
+        "--footprint",
+        default=None,
+        expose_value=False,
+        callback=_remember_footprint,
+        metavar="M",
+        help="Tire footprint length of every contact [m]: the road is seen through a moving "
+        "average of this length, applied exactly in the wavenumber domain; 0 is the paper's "
+        "point contact [default: the vehicle's tire_footprint, 0.25 m].",
+    )(func)
     return click.option(
         "--vehicle",
         "vehicle_spec",
@@ -129,10 +155,15 @@ def vehicle_options(func: F) -> F:
 def load_vehicle_with_overrides(
     spec: str, alpha: float | None = None, beta: float | None = None
 ) -> Any:
-    """The vehicle of `spec` with ``--alpha``/``--beta`` applied (validated)."""
+    """The vehicle of `spec` with ``--alpha``/``--beta`` and ``--footprint`` applied
+    (validated)."""
     from pitchroll.vehicle import load_vehicle
 
     vehicle = load_vehicle(spec)
+    ctx = click.get_current_context(silent=True)
+    footprint = ctx.meta.get("pitchroll.footprint") if ctx is not None else None
+    if footprint is not None:
+        vehicle = vehicle.with_values(tire_footprint=(footprint, footprint))
     changes: dict[str, float] = {}
     if alpha is not None:
         changes["alpha"] = alpha
@@ -173,19 +204,21 @@ def _remember_offsets(ctx: click.Context, param: click.Parameter, value: str | N
     ctx.meta["pitchroll.crg_offsets"] = (left, right)
 
 
-def _remember_envelope(
-    ctx: click.Context, param: click.Parameter, value: float | None
+def _refuse_envelope(
+    ctx: click.Context, param: click.Parameter, value: str | None
 ) -> None:
     if value is None:
         return
-    if not (math.isfinite(value) and 0 < value <= 10):
-        raise click.BadParameter(f"must be a tire-envelope base in (0, 10] m, got {value!r}")
-    ctx.meta["pitchroll.envelope"] = value
+    raise click.BadParameter(
+        "was replaced by --footprint M (the tire footprint, applied exactly in the "
+        "wavenumber domain by every solver, 0.25 m by default)"
+    )
 
 
 def profile_options(func: F) -> F:
-    """``--units`` for text profiles, ``--crg-offsets`` for OpenCRG surfaces, ``--spikes``
-    (what to do with isolated spikes) and ``--envelope`` (tire-envelopment filter).
+    """``--units`` for text profiles, ``--crg-offsets`` for OpenCRG surfaces and ``--spikes``
+    (what to do with isolated spikes); ``--envelope`` is refused with a pointer to
+    ``--footprint``.
 
     All but ``--units`` are kept in the click context (not passed to the command):
     :func:`read_profile_file` applies them, in that order, to every profile the command
@@ -193,13 +226,10 @@ def profile_options(func: F) -> F:
     """
     func = click.option(
         "--envelope",
-        type=float,
         default=None,
         expose_value=False,
-        callback=_remember_envelope,
-        metavar="BASE_M",
-        help="Apply the tire-envelopment moving average of this base [m] (e.g. 0.25) before "
-        "the analysis [default: none].",
+        callback=_refuse_envelope,
+        hidden=True,
     )(func)
     func = click.option(
         "--crg-offsets",
@@ -241,5 +271,4 @@ def read_profile_file(path: str, units: str | None = None) -> Any:
         units=units,
         crg_offsets_m=meta.get("pitchroll.crg_offsets"),
         spikes=meta.get("pitchroll.spikes", "warn"),
-        envelope_m=meta.get("pitchroll.envelope"),
     )

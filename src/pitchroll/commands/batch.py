@@ -73,7 +73,6 @@ def command(
         crg_offsets_m=meta.get("pitchroll.crg_offsets"),
         # workers have no terminal to warn on: "warn" keeps the spikes, as "keep" does
         spikes="remove" if meta.get("pitchroll.spikes") == "remove" else "keep",
-        envelope_m=meta.get("pitchroll.envelope"),
     )
     done = 0
 

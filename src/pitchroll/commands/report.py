@@ -6,6 +6,7 @@ import click
 
 from pitchroll.commands._common import (
     handle_errors,
+    load_vehicle_with_overrides,
     profile_options,
     speed_m_s,
     vehicle_file_option,
@@ -36,10 +37,9 @@ def command(
 ) -> None:
     """Write an HTML report of PROFILE...: IRI, PSR, ISO 8608 class, DLC and std(dF/dt)."""
     from pitchroll.report import DEFAULT_SPACING_M, write_report
-    from pitchroll.vehicle import load_vehicle
 
     speed = speed_m_s(speed_kmh)
-    vehicle = load_vehicle(vehicle_spec)
+    vehicle = load_vehicle_with_overrides(vehicle_spec)
     meta = click.get_current_context().meta
     page = write_report(
         list(profiles), vehicle, out_dir, speed,
@@ -48,6 +48,5 @@ def command(
         units=units,
         spikes=meta.get("pitchroll.spikes", "warn"),
         crg_offsets_m=meta.get("pitchroll.crg_offsets"),
-        envelope_m=meta.get("pitchroll.envelope"),
     )
     click.echo(f"wrote {page}")

@@ -41,10 +41,13 @@ def profile_1() -> RoadProfile:
 @needs_profile
 def test_iri_reference_table_20m(profile_1: RoadProfile) -> None:
     result = rg.iri(profile_1, 20.0, start_m=478.5)
-    assert result.start_m.size == 27
-    np.testing.assert_allclose(result.start_m, 478.5 + 20.0 * np.arange(27))
-    np.testing.assert_allclose(result.end_m, 498.5 + 20.0 * np.arange(27))
-    got = result.iri_m_per_km[0]
+    # 27 complete segments, then the partial 1018.5-1022 m (flagged, out of the means)
+    assert result.start_m.size == 28
+    assert result.partial.tolist() == [False] * 27 + [True]
+    np.testing.assert_allclose(result.start_m, 478.5 + 20.0 * np.arange(28))
+    np.testing.assert_allclose(result.end_m[:27], 498.5 + 20.0 * np.arange(27))
+    assert result.end_m[27] == pytest.approx(1022.0)
+    got = result.iri_m_per_km[0, :27]
     deviation = np.abs(got - np.array(REFERENCE_20M))
     assert deviation[1:].max() < TOL, deviation
     assert deviation[0] < TOL_SEGMENT_0
@@ -55,7 +58,8 @@ def test_iri_reference_table_20m(profile_1: RoadProfile) -> None:
 @needs_profile
 def test_iri_reference_100m_and_one_segment(profile_1: RoadProfile) -> None:
     result = rg.iri(profile_1, 100.0, start_m=478.5)
-    np.testing.assert_allclose(result.iri_m_per_km[0], REFERENCE_100M, atol=TOL)
+    assert result.partial.tolist() == [False] * 5 + [True]
+    np.testing.assert_allclose(result.iri_m_per_km[0, :5], REFERENCE_100M, atol=TOL)
     whole = rg.iri(profile_1, 540.0, start_m=478.5)
     assert whole.iri_m_per_km[0, 0] == pytest.approx(REFERENCE_MEAN, abs=1e-3)
 
@@ -86,8 +90,13 @@ def test_iri_filter_equals_plain_recursion() -> None:
     road = RoadProfile(z, dx, x0_m=10.0)
     result = rg.iri(road, 25.0, start_m=12.5)
     rs = _sayers_loop(z, dx, 10)
-    expected = rs[: 100 * result.start_m.size].reshape(-1, 100).mean(axis=1) * 1000
-    np.testing.assert_allclose(result.iri_m_per_km[0], expected, rtol=1e-9)
+    complete = int((~result.partial).sum())
+    expected = rs[: 100 * complete].reshape(-1, 100).mean(axis=1) * 1000
+    np.testing.assert_allclose(result.iri_m_per_km[0, :complete], expected, rtol=1e-9)
+    # the partial segment: the samples after the last complete end (12.5 + 11 * 25 m)
+    assert result.partial.tolist() == [False] * 11 + [True]
+    assert result.start_m[-1] == pytest.approx(287.5) and result.end_m[-1] == pytest.approx(309.75)
+    assert result.iri_m_per_km[0, -1] == pytest.approx(rs[1100:].mean() * 1000, rel=1e-9)
 
 
 def test_moving_average_lengths_and_ltpp() -> None:

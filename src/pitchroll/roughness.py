@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pitchroll.errors import OptionError, ProfileError
+from pitchroll.limits import check_samples
 
 if TYPE_CHECKING:
     from pitchroll.profile import RoadProfile
@@ -101,6 +102,27 @@ def golden_car_state_space(car: GoldenCar = GOLDEN_CAR) -> tuple[NDArray[np.floa
     return a, b
 
 
+def _expm(m: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Matrix exponential by scaling and squaring a Taylor series (small dense matrices).
+
+    ``exp(M) = (T(M / 2^s))^(2^s)`` with ``T`` the Taylor polynomial of degree 18 and
+    ``s`` chosen so that ``||M / 2^s||_1 <= 1/4``; the truncation error is below
+    ``(1/4)^19 / 19! ~ 1e-28``, far under rounding. numpy only, so that the IRI does
+    not pay the import of scipy (checked against ``scipy.linalg.expm`` in the tests).
+    """
+    norm = float(np.abs(m).sum(axis=0).max())
+    s = max(0, math.ceil(math.log2(norm / 0.25))) if norm > 0.25 else 0
+    a = m / 2.0**s
+    term = np.eye(m.shape[0])
+    total = term.copy()
+    for k in range(1, 19):
+        term = term @ a / k
+        total = total + term
+    for _ in range(s):
+        total = total @ total
+    return total
+
+
 @functools.lru_cache(maxsize=16)
 def golden_car_transition(dx_m: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Exact state-transition matrix ST and input vector PR for spacing `dx_m` [E1926, Eq. 5].
@@ -116,14 +138,86 @@ def golden_car_transition(dx_m: float) -> tuple[NDArray[np.float64], NDArray[np.
     dx_m : float
         Sample spacing [m].
     """
-    from scipy.linalg import expm
-
     a, b = golden_car_state_space()
-    st = expm(a * (dx_m / GOLDEN_CAR.speed))
+    st = _expm(a * (dx_m / GOLDEN_CAR.speed))
     pr = np.linalg.solve(a, (st - np.eye(4)) @ b)
     st.setflags(write=False)
     pr.setflags(write=False)
     return st, pr
+
+
+#: Block length of the blocked linear recursion [samples] (:func:`linear_recursion`).
+RECURSION_BLOCK = 64
+
+
+def linear_recursion(
+    a: NDArray[np.float64],
+    b: NDArray[np.float64],
+    c: NDArray[np.float64],
+    u: NDArray[np.float64],
+    x0: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Outputs ``y_i = c x_i`` of ``x_i = a x_{i-1} + b u_i`` (i = 0..N-1, x_{-1} = x0), exactly.
+
+    The recursion is cut into blocks of :data:`RECURSION_BLOCK` samples. Inside a block
+    the response to the inputs from a zero state is a matrix product with the block's
+    impulse-response matrix (entries ``c a^(m-k) b``, m >= k); the states at the block
+    ends obey the same kind of recursion with ``a^B`` and are found by this function
+    again (on N / B points), and each block adds its free response ``c a^(m+1) x_start``.
+    The arithmetic is the recursion's own, reordered (no truncated impulse response, no
+    FFT), in O(N B) operations done by BLAS instead of N Python steps; it replaces
+    ``scipy.signal.sosfilt`` so that the IRI does not import ``scipy.signal`` (0.7 s).
+
+    Parameters
+    ----------
+    a : ndarray, shape (n, n)
+        State transition [-], spectral radius < 1 for a bounded response.
+    b : ndarray, shape (n, p)
+        Input matrix.
+    c : ndarray, shape (q, n)
+        Output matrix.
+    u : ndarray, shape (N, p)
+        Inputs.
+    x0 : ndarray, shape (n,)
+        State before the first input.
+
+    Returns
+    -------
+    ndarray, shape (N, q)
+    """
+    n_steps, p = u.shape
+    n, q = a.shape[0], c.shape[0]
+    block = RECURSION_BLOCK
+    if n_steps <= block:
+        out = np.empty((n_steps, q))
+        x = np.asarray(x0, dtype=float)
+        for i in range(n_steps):
+            x = a @ x + b @ u[i]
+            out[i] = c @ x
+        return out
+    n_blocks = -(-n_steps // block)
+    padded = np.zeros((n_blocks * block, p))
+    padded[:n_steps] = u
+    blocks = padded.reshape(n_blocks, block * p)
+    powers = np.empty((block + 1, n, n))
+    powers[0] = np.eye(n)
+    for m in range(1, block + 1):
+        powers[m] = a @ powers[m - 1]
+    # forced output inside a block: y[m] = sum_{k <= m} c a^(m-k) b u[k]
+    markov = np.einsum("qi,dij,jp->dqp", c, powers[:block], b)  # (lag, q, p)
+    forced = np.zeros((block, p, block, q))  # (k, p) -> (m, q)
+    for lag in range(block):
+        k = np.arange(block - lag)
+        forced[k, :, k + lag, :] = markov[lag].T
+    y = blocks @ forced.reshape(block * p, block * q)
+    # state at each block's end from a zero start: sum_k a^(B-1-k) b u[k]
+    to_end = np.einsum("kij,jp->kpi", powers[block - 1 :: -1], b).reshape(block * p, n)
+    ends_forced = blocks @ to_end
+    ends = linear_recursion(powers[block], np.eye(n), np.eye(n), ends_forced, x0)
+    starts = np.vstack([np.asarray(x0, dtype=float)[None, :], ends[:-1]])
+    free = np.einsum("qi,mij->jmq", c, powers[1:]).reshape(n, block * q)
+    y += starts @ free
+    return np.asarray(y.reshape(n_blocks * block, q)[:n_steps])
 
 
 @dataclass(frozen=True)
@@ -142,6 +236,9 @@ class IRIResult:
         ``"astm"`` (250 mm moving average) or ``"ltpp"`` (300 mm).
     moving_average_samples : int
         Samples in the moving average actually applied (1 = none).
+    partial : ndarray of bool, shape (n_segments,)
+        True for the last segment when it is shorter than the others (what is left
+        after the last complete one); it is left out of the means.
     """
 
     start_m: NDArray[np.float64]
@@ -150,6 +247,12 @@ class IRIResult:
     track_names: tuple[str, ...]
     convention: str
     moving_average_samples: int
+    partial: NDArray[np.bool_]
+
+    @property
+    def length_m(self) -> NDArray[np.float64]:
+        """Segment lengths [m]."""
+        return np.asarray(self.end_m - self.start_m)
 
     @property
     def mri_m_per_km(self) -> NDArray[np.float64]:
@@ -158,31 +261,40 @@ class IRIResult:
 
     @property
     def mean_m_per_km(self) -> NDArray[np.float64]:
-        """Per-track mean over the segments [m/km]."""
-        return np.asarray(self.iri_m_per_km.mean(axis=1))
+        """Per-track mean over the complete segments [m/km]."""
+        return np.asarray(self.iri_m_per_km[:, ~self.partial].mean(axis=1))
 
     @property
     def mean_mri_m_per_km(self) -> float:
-        """Mean over segments and tracks [m/km]."""
-        return float(self.iri_m_per_km.mean())
+        """Mean over the complete segments and the tracks [m/km]."""
+        return float(self.iri_m_per_km[:, ~self.partial].mean())
 
     def as_dict(self) -> dict[str, Any]:
-        """Plain-Python form (the CLI's ``--json`` layout), IRI in m/km, stations in m."""
+        """Plain-Python form (the CLI's ``--json`` layout), IRI in m/km, stations in m.
+
+        Each segment carries ``partial`` (bool) and ``length``; ``mean`` and ``mri``
+        are over the complete segments.
+        """
         return {
             "segments": [
                 {
                     "start": float(a),
                     "end": float(b),
+                    "length": float(b - a),
+                    "partial": bool(p),
                     "iri": [float(v) for v in self.iri_m_per_km[:, j]],
                     "mri": float(self.mri_m_per_km[j]),
                 }
-                for j, (a, b) in enumerate(zip(self.start_m, self.end_m, strict=True))
+                for j, (a, b, p) in enumerate(
+                    zip(self.start_m, self.end_m, self.partial, strict=True)
+                )
             ],
             "mean": [float(v) for v in self.mean_m_per_km],
             "mri": self.mean_mri_m_per_km,
+            "mean_over": "complete segments",
             "tracks": list(self.track_names),
             "convention": self.convention,
-            "units": {"start": "m", "end": "m", "iri": "m/km"},
+            "units": {"start": "m", "end": "m", "length": "m", "iri": "m/km"},
         }
 
 
@@ -211,18 +323,25 @@ def iri(
     2. initial state ``Z1 = Z3 = (y(start + 11 m) - y(start)) / 11 m, Z2 = Z4 = 0``,
        i.e. the car in steady state on the initial slope;
     3. ``Z_i = ST Z_{i-1} + PR s_i`` with the slope ``s_i`` of interval i (exact
-       matrices, :func:`golden_car_transition`), evaluated as one linear filter
-       (``scipy.signal.sosfilt`` with the steady-state initial condition) rather
-       than a Python loop;
+       matrices, :func:`golden_car_transition`), evaluated blockwise
+       (:func:`linear_recursion`) rather than as a Python loop;
     4. rectified slope ``|Z1 - Z3|`` averaged over the samples in each segment,
        ``start < x <= end``; IRI [m/m] x 1000 = [m/km].
+
+    What is left after the last complete segment (samples past its end, up to the last
+    sample the moving average leaves) is reported as one more segment flagged
+    ``partial``, from the last complete end to that last sample: the car has driven
+    over it, so its IRI is as exact as the others', only over a shorter base, which
+    makes it noisier and not comparable one to one. Means are over the complete
+    segments (equal lengths; the published convention).
 
     Parameters
     ----------
     profile : RoadProfile
         One or two tracks; spacing dx [m].
     segment_m : float, optional
-        Segment length [m], > 0. Default: one segment from `start_m` to the end.
+        Segment length [m], >= dx. Default: one segment from `start_m` to the end
+        (the whole profile, not partial).
     start_m : float, optional
         Where the car starts and the first segment begins [m]; default the first
         sample. Segment bounds need not fall on samples.
@@ -232,18 +351,17 @@ def iri(
     Returns
     -------
     IRIResult
-        Only complete segments are reported.
+        The complete segments, then the partial one if any.
 
     Raises
     ------
     OptionError
-        Segment length <= 0, start outside the profile, unknown convention.
+        Segment length not finite or shorter than the spacing, start outside the
+        profile, unknown convention.
     ProfileError
         A track shorter (from `start_m`) than the 11 m initialization or than one
         segment.
     """
-    from scipy import signal
-
     if convention not in IRI_MOVING_AVERAGE_M:
         raise OptionError(
             f"unknown IRI convention {convention!r}; allowed: {', '.join(IRI_MOVING_AVERAGE_M)}"
@@ -251,6 +369,13 @@ def iri(
     if segment_m is not None and not (math.isfinite(segment_m) and segment_m > 0):
         raise OptionError(f"IRI segment length must be > 0 m, got {segment_m!r}")
     dx = profile.dx_m
+    # checked before any array is made: a segment shorter than the spacing holds no
+    # sample (and 1e-9 m on a 500 m profile would ask for 5e11 segments)
+    if segment_m is not None and segment_m < dx * (1 - 1e-9):
+        raise OptionError(
+            f"IRI segment length {segment_m:g} m is shorter than the spacing {dx:g} m; "
+            f"allowed: >= {dx:g} m"
+        )
     x = profile.distance_m
     start = x[0] if start_m is None else float(start_m)
     if not (math.isfinite(start) and x[0] - 1e-9 * dx <= start < x[-1]):
@@ -275,31 +400,34 @@ def iri(
             + (f" and one {segment_m:g} m segment" if segment_m else "")
         )
     seg = available if segment_m is None else float(segment_m)
-    n_seg = int(np.floor(available / seg + 1e-9))
+    n_seg = check_samples(
+        math.floor(available / seg + 1e-9), f"IRI segments of {seg:g} m", OptionError
+    )
     starts: NDArray[np.float64] = start + seg * np.arange(n_seg, dtype=float)
     ends: NDArray[np.float64] = starts + seg
-
-    st, pr = golden_car_transition(dx)
-    c = np.array([1.0, 0.0, -1.0, 0.0])
-    # Z_i = ST Z_{i-1} + PR s_i; output C Z_i = (C ST) Z_{i-1} + (C PR) s_i.
-    zeros, poles, gain = signal.ss2zpk(st, pr[:, None], (c @ st)[None, :], [[c @ pr]])
-    sos = signal.zpk2sos(zeros, poles, gain)
-    zi_unit = signal.sosfilt_zi(sos)
     xo = xs[i0 + 1 :]
+    partial = np.zeros(n_seg, dtype=bool)
+    if segment_m is not None and xo[-1] > ends[-1] + tol:
+        starts = np.append(starts, ends[-1])
+        ends = np.append(ends, xo[-1])
+        partial = np.append(partial, True)
     # Samples of each segment: indices [lo, hi) into xo with a < x <= b.
     lo = np.searchsorted(xo, starts + tol, side="left")
     hi = np.searchsorted(xo, ends + tol, side="left")
     counts = hi - lo
     if np.any(counts == 0):
         raise OptionError(f"IRI segment length {seg:g} m is shorter than the spacing {dx:g} m")
-    values = np.empty((z.shape[0], n_seg))
+
+    st, pr = golden_car_transition(dx)
+    c = np.array([[1.0, 0.0, -1.0, 0.0]])
+    values = np.empty((z.shape[0], starts.size))
     for t, zt in enumerate(z):
         zt = zt[i0:]
         y_init = np.interp(start + IRI_INITIALIZATION_M, xs[i0:], zt)
         s0 = (y_init - zt[0]) / IRI_INITIALIZATION_M
         slope = np.diff(zt) / dx
-        rs, _ = signal.sosfilt(sos, slope, zi=zi_unit * s0)
-        cum = np.concatenate([[0.0], np.cumsum(np.abs(rs))])
+        stroke = linear_recursion(st, pr[:, None], c, slope[:, None], np.array([s0, 0, s0, 0]))
+        cum = np.concatenate([[0.0], np.cumsum(np.abs(stroke[:, 0]))])
         values[t] = (cum[hi] - cum[lo]) / counts
     return IRIResult(
         start_m=starts,
@@ -308,6 +436,7 @@ def iri(
         track_names=profile.track_names,
         convention=convention,
         moving_average_samples=k,
+        partial=partial,
     )
 
 

@@ -181,13 +181,23 @@ class RoadProfile:
         if np.any(np.isinf(z)):
             raise ProfileError(f"{source}: elevation contains infinite values")
         history: list[str] = []
-        z = z.copy()
+        if np.isnan(z).any():
+            z = z.copy()  # bridged in place below; the caller's array stays as it was
         for i in range(z.shape[0]):
-            z[i], steps_done = _bridge_gaps(x, z[i], max_gap_samples, f"{source} track {i + 1}")
+            bridged, steps_done = _bridge_gaps(x, z[i], max_gap_samples,
+                                               f"{source} track {i + 1}")
+            if steps_done:
+                z[i] = bridged
             history.extend(steps_done)
         dx = float(np.median(steps))
         if (steps.max() - steps.min()) > IRREGULAR_TOLERANCE * dx:
-            n = int(np.floor((x[-1] - x[0]) / dx + 1e-9)) + 1
+            from pitchroll.limits import check_samples
+
+            n = check_samples(
+                np.floor((x[-1] - x[0]) / dx + 1e-9) + 1,
+                f"{source}: resampling irregular stations ({x[0]:g}-{x[-1]:g} m) to their "
+                f"median step {dx:.3g} m",
+            )
             grid = x[0] + dx * np.arange(n)
             z = np.vstack([np.interp(grid, x, zi) for zi in z])
             msg = (
@@ -279,8 +289,13 @@ class RoadProfile:
         """Linear interpolation onto a uniform grid of spacing `dx_m` [m]."""
         if not (np.isfinite(dx_m) and dx_m > 0):
             raise ProfileError(f"{self.source}: resample spacing must be > 0 m, got {dx_m!r}")
+        from pitchroll.limits import check_samples
+
+        n = check_samples(
+            np.floor(self.length_m / dx_m + 1e-9) + 1,
+            f"{self.source}: resampling {self.length_m:g} m to dx = {dx_m:g} m",
+        )
         x = self.distance_m
-        n = int(np.floor(self.length_m / dx_m + 1e-9)) + 1
         grid = self.x0_m + dx_m * np.arange(n)
         z = np.vstack([np.interp(grid, x, zi) for zi in self.elevation_m])
         return self._derived(z, f"resampled to {dx_m:g} m by linear interpolation", dx_m=dx_m)

@@ -7,11 +7,16 @@ cannot be used.
 
 from __future__ import annotations
 
+import codecs
+import os
+import re
+import stat
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from pitchroll.errors import ProfileError
+from pitchroll.limits import MAX_FILE_BYTES, _bytes
 from pitchroll.profile import RoadProfile
 
 Reader = Callable[..., RoadProfile]
@@ -43,19 +48,105 @@ def _load_builtin() -> None:
 
 
 def check_path(path: str | Path) -> Path:
-    """The path as a readable file, or a ProfileError naming it."""
+    """The path as a readable regular file, or a ProfileError naming it.
+
+    Only ``os.stat`` is called, so a FIFO, a device (``/dev/zero``) or a socket is refused
+    at once instead of blocking or streaming forever; a file larger than
+    :data:`pitchroll.limits.MAX_FILE_BYTES` is refused before any byte is read.
+    """
     p = Path(path)
-    if p.is_dir():
-        raise ProfileError(f"{p}: is a directory, not a profile file")
-    if not p.exists():
-        raise ProfileError(f"{p}: no such profile file")
+    check_regular_file(p, "profile", ProfileError, MAX_FILE_BYTES)
     return p
 
 
+def check_regular_file(
+    p: Path, what: str, error: type[Exception], max_bytes: int
+) -> int:
+    """Refuse anything but an existing regular file of at most `max_bytes` [bytes]; return
+    its size [bytes]. Shared by the profile readers and the vehicle loader."""
+    try:
+        st = os.stat(p)
+    except FileNotFoundError:
+        raise error(f"{p}: no such {what} file") from None
+    except OSError as exc:
+        raise error(f"{p}: cannot read ({exc.strerror})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise error(f"{p}: is a directory, not a {what} file")
+    if not stat.S_ISREG(st.st_mode):
+        kind = (
+            "a FIFO (named pipe)" if stat.S_ISFIFO(st.st_mode)
+            else "a device" if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode)
+            else "a socket" if stat.S_ISSOCK(st.st_mode)
+            else "not a regular file"
+        )
+        raise error(f"{p}: is {kind}, not a regular {what} file; save the data to a file first")
+    if st.st_size > max_bytes:
+        raise error(
+            f"{p}: file of {_bytes(st.st_size)} is larger than the limit of "
+            f"{_bytes(max_bytes)} for a {what} file"
+        )
+    return int(st.st_size)
+
+
+#: Byte-order marks of encodings that are not UTF-8.
+_OTHER_BOMS = (
+    (codecs.BOM_UTF32_LE, "UTF-32"),
+    (codecs.BOM_UTF32_BE, "UTF-32"),
+    (codecs.BOM_UTF16_LE, "UTF-16"),
+    (codecs.BOM_UTF16_BE, "UTF-16"),
+)
+
+
+def check_text_head(p: Path, head: bytes, what: str) -> bytes:
+    """The first bytes of a text file (or of a text header) without a UTF-8 byte-order
+    mark; a ProfileError for UTF-16/UTF-32 text ("save as UTF-8") and for binary data.
+
+    Parameters
+    ----------
+    p : Path
+        The file, for messages.
+    head : bytes
+        Its first bytes (a few KiB are enough).
+    what : str
+        What the file should be, for the message (e.g. ``"a text profile"``).
+    """
+    for bom, name in _OTHER_BOMS:
+        if head.startswith(bom):
+            raise ProfileError(f"{p}: {name} text; save it as UTF-8 (or ASCII) and read that")
+    if head.startswith(codecs.BOM_UTF8):
+        head = head[len(codecs.BOM_UTF8):]
+    sample = head[:4096]
+    if b"\x00" in sample:
+        # UTF-16 without a byte-order mark: every other byte of ASCII text is NUL
+        even, odd = sample[0::2], sample[1::2]
+        if len(sample) >= 4 and (
+            even.count(0) > 0.9 * len(even) or odd.count(0) > 0.9 * len(odd)
+        ):
+            raise ProfileError(f"{p}: UTF-16 text; save it as UTF-8 (or ASCII) and read that")
+        raise ProfileError(f"{p}: binary data, not {what}")
+    return head
+
+
+#: A decimal number as the readers accept it: ASCII digits only, no digit-group underscores
+#: (Python's ``float`` takes ``"0_0.05"`` and Arabic-Indic digits; a profile file must not).
+NUMBER = re.compile(
+    r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|nan|inf|infinity)", re.ASCII | re.IGNORECASE
+)
+
+
+def parse_float(token: str) -> float:
+    """`token` as a float under :data:`NUMBER`'s rule, else ``ValueError``."""
+    t = token.strip()
+    if NUMBER.fullmatch(t) is None:
+        raise ValueError(f"not a number: {token!r}")
+    return float(t)
+
+
 def read_bytes(path: str | Path) -> bytes:
-    """A profile file's bytes, or a ProfileError naming it (missing, a folder, unreadable,
-    empty)."""
+    """A profile file's bytes, or a ProfileError naming it (missing, a folder, not a regular
+    file, too large, unreadable, empty)."""
     p = Path(path)
+    check_path(p)
     try:
         raw = p.read_bytes()
     except IsADirectoryError:
@@ -67,6 +158,15 @@ def read_bytes(path: str | Path) -> bytes:
     if not raw.strip():
         raise ProfileError(f"{p}: file is empty")
     return raw
+
+
+def read_head(p: Path, n_bytes: int) -> bytes:
+    """The first `n_bytes` of a file already checked by :func:`check_path`."""
+    try:
+        with open(p, "rb") as fh:
+            return fh.read(n_bytes)
+    except OSError as exc:
+        raise ProfileError(f"{p}: cannot read ({exc.strerror})") from None
 
 
 def read_profile(path: str | Path, **options: Any) -> RoadProfile:
@@ -83,7 +183,13 @@ def read_profile(path: str | Path, **options: Any) -> RoadProfile:
         _load_builtin()
     p = check_path(path)
     reader = _READERS.get(p.suffix.lower(), _READERS["text"])
-    return reader(p, **options)
+    try:
+        return reader(p, **options)
+    except MemoryError:
+        raise ProfileError(
+            f"{p}: out of memory while reading ({_bytes(os.path.getsize(p))} file); "
+            "split the profile or read it on a machine with more memory"
+        ) from None
 
 
 def read_conditioned(

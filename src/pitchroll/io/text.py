@@ -3,29 +3,49 @@
 One delimiter per file, taken from the first data row: semicolon, comma, else white
 space (blanks and tabs). A semicolon-separated file with commas inside its fields uses the
 decimal comma (``1,25;0,0041``) and is read so (recorded in the metadata). Empty
-fields are missing values (bridged if short, see below). An optional header row
-(a first row whose fields are not all numbers).
+fields (and ``nan``) are missing values (bridged if short, see below). An optional header
+row (a first row whose fields are not all numbers); ``#`` starts a comment.
 Units: metres by default; ``units="mm"`` (or a header name ending in ``_mm``)
 scales the elevations. Irregular stations are resampled (see
 :meth:`pitchroll.profile.RoadProfile.from_samples`).
+
+Reading is streamed, so memory stays a small multiple of the samples whatever the file
+size: the first 64 KiB are sniffed (encoding, header, delimiter), then the rest goes
+through pyarrow's typed CSV reader in blocks into one preallocated float64 table. Any
+block pyarrow cannot take (a bad field, a ragged row, a thousands separator ...) sends the
+whole file to the careful line-by-line parser, which reports exactly what and where; both
+paths apply the same rules (ASCII decimal numbers only: ``0_0.05`` or non-ASCII digits are
+not numbers).
 """
 
 from __future__ import annotations
 
+import io
 import os
 import re
 import tempfile
+from array import array
+from collections.abc import Iterator
 from pathlib import Path
+from typing import IO
 
 import numpy as np
+from numpy.typing import NDArray
 
 from pitchroll.errors import ProfileError
+from pitchroll.limits import MAX_SAMPLES_PER_TRACK, check_samples
 from pitchroll.profile import RoadProfile
 
 #: Elevation units the text reader accepts, with their factor to metres.
 UNIT_FACTORS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "um": 1e-6, "in": 0.0254, "ft": 0.3048}
 _SPLIT = re.compile(r"[,;\t ]+")
 _SUFFIX_UNIT = re.compile(r"_(m|mm|cm|um|in|ft)$", re.IGNORECASE)
+#: Bytes sniffed for the layout (encoding, header, delimiter) [bytes].
+SNIFF_BYTES = 64 * 1024
+#: Bytes handed to pyarrow per block [bytes].
+BLOCK_BYTES = 1 << 20
+_NEWLINE = re.compile(rb"\r\n|\r|\n")
+_COMMENT = re.compile(rb"#[^\r\n]*")
 
 
 def read_text(
@@ -53,37 +73,60 @@ def read_text(
     -------
     RoadProfile
     """
-    p = Path(path)
-    from pitchroll.io import read_bytes
+    from pitchroll.io import check_path, check_text_head, read_head
 
-    raw = read_bytes(p)
-    if b"\x00" in raw[:4096]:
-        raise ProfileError(f"{p}: binary data, not a text profile (distance, elevation columns)")
+    p = Path(path)
+    check_path(p)
+    size = os.stat(p).st_size
+    raw_head = read_head(p, SNIFF_BYTES)
+    head = check_text_head(p, raw_head, "a text profile")
+    bom = len(raw_head) != len(head)
+    if not head.strip():
+        raise ProfileError(f"{p}: file is empty")
+    complete = len(head) + (3 if bom else 0) >= size
+    lines, offsets = _head_lines(head, complete)
+    header, first_data, delimiter = _layout(lines)
+    table: NDArray[np.float64] | None = None
+    decimal_comma = False
+    if first_data is not None:
+        start = offsets[first_data] + (3 if bom else 0)
+        ncol = len(_split(_data_part(lines[first_data]), delimiter))
+        if delimiter == ";":
+            decimal_comma = _has_decimal_comma(p, start)
+        if ncol in (2, 3):
+            avg = max(1.0, (offsets[-1] - offsets[first_data]) / max(1, len(lines) - first_data))
+            table = _fast_table(p, start, size, ncol, delimiter, decimal_comma, avg)
+    if table is None:
+        table, header, decimal_comma = _careful_table(p, delimiter)
+    return _to_profile(p, table, header, table.shape[0], units, distance_units,
+                       max_gap_samples, decimal_comma)
+
+
+def _head_lines(head: bytes, complete: bool) -> tuple[list[str], list[int]]:
+    """The complete lines of the sniffed bytes (decoded) and the byte offset where each
+    starts (one more offset: where the next, incomplete, line starts)."""
+    lines: list[str] = []
+    offsets = [0]
+    pos = 0
+    for m in _NEWLINE.finditer(head):
+        lines.append(_decode(head[pos : m.start()]))
+        pos = m.end()
+        offsets.append(pos)
+    if complete and pos < len(head):
+        lines.append(_decode(head[pos:]))
+        offsets.append(len(head))
+    return lines, offsets
+
+
+def _decode(raw: bytes) -> str:
     try:
-        text = raw.decode("utf-8-sig")
+        return raw.decode("utf-8")
     except UnicodeDecodeError:
-        text = raw.decode("latin-1")
-    lines = text.splitlines()
-    header, first_data, delimiter, decimal_comma = _layout(lines)
-    if first_data is None:
-        if header is not None:
-            raise ProfileError(f"{p}: a header but no data rows")
-        raise ProfileError(f"{p}: no data rows")
-    body = lines[first_data:]
-    if decimal_comma:  # "1;0,0041": the semicolon separates, the comma is the decimal mark
-        for lineno, line in enumerate(body, start=first_data + 1):
-            if "." in line.split("#", 1)[0]:
-                raise ProfileError(
-                    f"{p}, line {lineno}: both ',' (the decimal mark of this ';'-separated "
-                    f"file) and '.' in {line.strip()[:60]!r}; thousands separators are not "
-                    "allowed"
-                )
-        body = [ln.replace(",", ".") for ln in body]
-    data = _fast_table(body, delimiter)
-    if data is None:
-        data = _careful_table(p, body, delimiter, first_data)
-    return _to_profile(p, data, header, data.shape[1], units, distance_units, max_gap_samples,
-                       decimal_comma)
+        return raw.decode("latin-1")
+
+
+def _data_part(line: str) -> str:
+    return line.split("#", 1)[0].strip()
 
 
 def _split(line: str, delimiter: str | None) -> list[str]:
@@ -92,47 +135,244 @@ def _split(line: str, delimiter: str | None) -> list[str]:
     return [t.strip() for t in line.split(delimiter)]
 
 
-def _layout(lines: list[str]) -> tuple[list[str] | None, int | None, str | None, bool]:
-    """Header (if any), index of the first data line, the one delimiter of the file
-    (``;``, ``,``, tab or whitespace, from the first data line) and whether the decimal
-    mark is a comma (a ``;``-separated file with commas inside its fields)."""
+def _all_numbers(tokens: list[str]) -> bool:
+    from pitchroll.io import parse_float
+
+    try:
+        [parse_float(t) for t in tokens]
+    except ValueError:
+        return False
+    return True
+
+
+def _layout(lines: list[str]) -> tuple[list[str] | None, int | None, str | None]:
+    """Header (if any), index of the first data line and the one delimiter of the file
+    (``;``, ``,``, else white space, from the first data line)."""
     header_line: str | None = None
     for i, line in enumerate(lines):
         stripped = line.strip()
         if not stripped or stripped.startswith("#"):
             continue
-        tokens = [t for t in _SPLIT.split(stripped) if t]
-        try:
-            [float(t) for t in tokens]
-        except ValueError:
-            if header_line is None and not any(c.isdigit() for c in tokens[0][:1]):
+        tokens = [t for t in _SPLIT.split(_data_part(stripped)) if t]
+        if not tokens:
+            continue
+        if not _all_numbers(tokens):
+            if header_line is None and not tokens[0][:1].isdigit():
                 header_line = stripped
                 continue
         # tabs are white space like blanks; a comma is a delimiter unless ";" is
-        delimiter = next((d for d in (";", ",") if d in stripped), None)
-        decimal_comma = delimiter == ";" and any(
-            "," in ln for ln in lines[i:] if not ln.lstrip().startswith("#")
-        )
+        data = _data_part(stripped)
+        delimiter = next((d for d in (";", ",") if d in data), None)
         header = None
         if header_line is not None:
             header = [t for t in _split(header_line, delimiter) if t]
-        return header, i, delimiter, decimal_comma
+        return header, i, delimiter
     header = None if header_line is None else [t for t in _SPLIT.split(header_line) if t]
-    return header, None, None, False
+    return header, None, None
 
 
-def _careful_table(p: Path, body: list[str], delimiter: str | None, offset: int) -> np.ndarray:
+def _has_decimal_comma(p: Path, start: int) -> bool:
+    """Whether a ``;``-separated file has a comma in the data part of any line after
+    `start` [bytes] (then the comma is its decimal mark). Streamed, line-aligned."""
+    carry = b""
+    with open(p, "rb") as fh:
+        fh.seek(start)
+        while True:
+            chunk = fh.read(BLOCK_BYTES)
+            data = carry + chunk
+            if not chunk:
+                carry = b""
+            else:
+                cut = max(data.rfind(b"\n"), data.rfind(b"\r"))
+                data, carry = (data, b"") if cut < 0 else (data[: cut + 1], data[cut + 1 :])
+            if b"," in data:
+                if b"#" not in data or b"," in _COMMENT.sub(b"", data):
+                    return True
+            if not chunk:
+                return False
+
+
+class _Cleaned(io.RawIOBase):
+    """The file from the first data row on, rewritten in blocks into plain CSV for pyarrow:
+    comments removed, blanks around fields removed, white-space runs made one comma, and
+    for the decimal comma ``;`` -> ``,`` and ``,`` -> ``.``. A ``.`` in a decimal-comma file
+    (a thousands separator) stops it: the careful parser then reports the line."""
+
+    def __init__(self, fh: IO[bytes], delimiter: str | None, decimal_comma: bool) -> None:
+        super().__init__()
+        self._fh = fh
+        self._delimiter = delimiter
+        self._decimal_comma = decimal_comma
+        self._carry = b""
+        self._out = memoryview(b"")
+        self._eof = False
+        self.failed = False
+
+    def readable(self) -> bool:
+        return True
+
+    def readinto(self, buffer: bytearray | memoryview) -> int:  # type: ignore[override]
+        while not len(self._out):
+            if self._eof:
+                return 0
+            chunk = self._fh.read(BLOCK_BYTES)
+            data = self._carry + chunk
+            if not chunk:
+                self._eof, self._carry = True, b""
+            else:
+                cut = max(data.rfind(b"\n"), data.rfind(b"\r"))
+                if cut < 0:
+                    self._carry = data
+                    continue
+                data, self._carry = data[: cut + 1], data[cut + 1 :]
+            self._out = memoryview(self._clean(data))
+        n = min(len(buffer), len(self._out))
+        buffer[:n] = self._out[:n]
+        self._out = self._out[n:]
+        return n
+
+    def _clean(self, data: bytes) -> bytes:
+        if b"#" in data:
+            data = _COMMENT.sub(b"", data)
+        if b"\t" in data:
+            data = data.replace(b"\t", b" ")
+        if b" " in data:
+            # byte-level replaces run at C speed: collapse blank runs to one blank, drop it
+            # at the line ends and around a delimiter, then (white space) make it the comma
+            while b"  " in data:
+                data = data.replace(b"  ", b" ")
+            for end in (b"\n", b"\r"):
+                data = data.replace(b" " + end, end).replace(end + b" ", end)
+            if data.startswith(b" "):
+                data = data[1:]
+            if data.endswith(b" "):
+                data = data[:-1]
+            if self._delimiter is None:
+                data = data.replace(b" ", b",")
+            else:
+                d = self._delimiter.encode()
+                data = data.replace(b" " + d, d).replace(d + b" ", d)
+        if self._decimal_comma:
+            if b"." in data:
+                self.failed = True
+                raise _Fallback
+            data = data.translate(_DECIMAL_COMMA)
+        return data
+
+
+_DECIMAL_COMMA = bytes.maketrans(b";,", b",.")
+
+
+class _Fallback(Exception):
+    """Raised inside the fast path to hand the file to the careful parser."""
+
+
+def _fast_table(
+    p: Path,
+    start: int,
+    size: int,
+    ncol: int,
+    delimiter: str | None,
+    decimal_comma: bool,
+    bytes_per_row: float,
+) -> NDArray[np.float64] | None:
+    """The data as an (ncol, n) float64 table via pyarrow's streaming CSV reader, or None
+    when pyarrow cannot take the file (the careful parser then reports why)."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+
+    names = [f"c{i}" for i in range(ncol)]
+    read_options = pacsv.ReadOptions(column_names=names, block_size=BLOCK_BYTES,
+                                     use_threads=False)
+    sep = "," if delimiter is None or decimal_comma else delimiter
+    parse_options = pacsv.ParseOptions(delimiter=sep, quote_char=False, escape_char=False,
+                                       newlines_in_values=False, ignore_empty_lines=True)
+    convert_options = pacsv.ConvertOptions(
+        column_types={n: pa.float64() for n in names},
+        null_values=["", "nan", "NaN", "NAN", "-nan", "-NaN", "+nan"],
+        strings_can_be_null=False,
+        quoted_strings_can_be_null=False,
+    )
+    estimate = int((size - start) / bytes_per_row * 1.02) + 64
+    capacity = min(max(estimate, 64), MAX_SAMPLES_PER_TRACK + 1)
+    table = np.empty((ncol, capacity))
+    n = 0
+    try:
+        with open(p, "rb") as fh:
+            fh.seek(start)
+            cleaned = _Cleaned(fh, delimiter, decimal_comma)
+            reader = pacsv.open_csv(io.BufferedReader(cleaned, BLOCK_BYTES),
+                                    read_options=read_options, parse_options=parse_options,
+                                    convert_options=convert_options)
+            for batch in reader:
+                rows = batch.num_rows
+                if n + rows > table.shape[1]:
+                    check_samples(n + rows, f"{p}: the table", ProfileError)
+                    grown = np.empty((ncol, max(n + rows, int(1.25 * table.shape[1]))))
+                    grown[:, :n] = table[:, :n]
+                    table = grown
+                for j in range(ncol):
+                    table[j, n : n + rows] = batch.column(j).to_numpy(zero_copy_only=False)
+                n += rows
+    except (pa.ArrowException, _Fallback, ValueError, OSError):
+        return None
+    if n == 0:
+        return None
+    check_samples(n, f"{p}: the table", ProfileError)
+    return table[:, :n]
+
+
+def _lines(p: Path) -> Iterator[tuple[int, str]]:
+    """(line number, text) of every line, streamed; universal newlines, UTF-8 with any
+    undecodable byte kept as a surrogate escape (reported, never guessed)."""
+    with open(p, encoding="utf-8-sig", errors="surrogateescape", newline=None) as fh:
+        for lineno, line in enumerate(fh, start=1):
+            yield lineno, line.rstrip("\n")
+
+
+def _careful_table(
+    p: Path, delimiter: str | None
+) -> tuple[NDArray[np.float64], list[str] | None, bool]:
     """Line by line, so that a bad line is reported with its number; empty fields are
-    missing values (NaN), bridged later if the gap is short."""
-    rows: list[list[float]] = []
+    missing values (NaN), bridged later if the gap is short. Streamed into typed arrays
+    (8 bytes a value). Returns the (ncol, n) table, the header and the decimal-comma flag.
+    """
+    from pitchroll.io import parse_float
+
+    header: list[str] | None = None
+    header_seen = False
+    columns: list[array[float]] = []
     ncol = 0
-    for lineno, line in enumerate(body, start=offset + 1):
+    decimal_comma: bool | None = None
+    for lineno, line in _lines(p):
         stripped = line.strip()
         if not stripped or stripped.startswith("#"):
             continue
-        tokens = _split(stripped, delimiter)
+        data = _data_part(stripped)
+        if not data:
+            continue
+        if ncol == 0:
+            tokens = [t for t in _SPLIT.split(data) if t]
+            if not _all_numbers(tokens) and not header_seen and not tokens[0][:1].isdigit():
+                header_seen = True
+                header_line = stripped
+                continue
+            delimiter = next((d for d in (";", ",") if d in data), None)
+            if header_seen:
+                header = [t for t in _split(header_line, delimiter) if t]
+            if delimiter == ";":
+                decimal_comma = _has_decimal_comma_lines(p, lineno)
+        if decimal_comma:
+            if "." in data:
+                raise ProfileError(
+                    f"{p}, line {lineno}: both ',' (the decimal mark of this ';'-separated "
+                    f"file) and '.' in {stripped[:60]!r}; thousands separators are not "
+                    "allowed"
+                )
+            data = data.replace(",", ".")
+        tokens = _split(data, delimiter)
         try:
-            values = [float(t) if t != "" else float("nan") for t in tokens]
+            values = [parse_float(t) if t != "" else float("nan") for t in tokens]
         except ValueError:
             hint = " (a header row must start with a letter)" if lineno == 1 else ""
             raise ProfileError(
@@ -145,35 +385,35 @@ def _careful_table(p: Path, body: list[str], delimiter: str | None, offset: int)
                     f"{p}, line {lineno}: {ncol} columns; expected distance and 1 or 2 "
                     "elevation columns"
                 )
+            columns = [array("d") for _ in range(ncol)]
         elif len(values) != ncol:
             raise ProfileError(
                 f"{p}, line {lineno}: {len(values)} columns where earlier rows have {ncol}"
             )
-        rows.append(values)
-    if not rows:
+        for column, value in zip(columns, values, strict=True):
+            column.append(value)
+        if len(columns[0]) > MAX_SAMPLES_PER_TRACK:
+            check_samples(len(columns[0]), f"{p}: the table", ProfileError)
+    if not columns:
+        if header_seen:
+            raise ProfileError(f"{p}: a header but no data rows")
         raise ProfileError(f"{p}: no data rows")
-    return np.array(rows, dtype=float)
+    table = np.empty((ncol, len(columns[0])))
+    for j, column in enumerate(columns):
+        table[j] = np.frombuffer(column, dtype=float)
+    return table, header, bool(decimal_comma)
 
 
-def _fast_table(body: list[str], delimiter: str | None) -> np.ndarray | None:
-    """Parse a clean table with numpy's C reader; None if anything is unusual (the careful
-    line-by-line parser then reports exactly what and where)."""
-    try:
-        import warnings
-
-        with warnings.catch_warnings():
-            warnings.simplefilter("error")
-            data = np.loadtxt(body, delimiter=delimiter, comments="#", ndmin=2)
-    except (ValueError, Warning):
-        return None
-    if data.shape[0] == 0 or data.shape[1] not in (2, 3):
-        return None
-    return data
+def _has_decimal_comma_lines(p: Path, first: int) -> bool:
+    for lineno, line in _lines(p):
+        if lineno >= first and "," in _data_part(line):
+            return True
+    return False
 
 
 def _to_profile(
     p: Path,
-    data: np.ndarray,
+    data: NDArray[np.float64],
     header: list[str] | None,
     ncol: int,
     units: str | None,
@@ -181,7 +421,7 @@ def _to_profile(
     max_gap_samples: int,
     decimal_comma: bool = False,
 ) -> RoadProfile:
-    """Scale the table's columns to SI and build the profile."""
+    """Scale the (ncol, n) table's rows to SI and build the profile."""
     unit = units
     if unit is None and header is not None:
         for name in header[1:]:
@@ -195,8 +435,13 @@ def _to_profile(
             raise ProfileError(
                 f"{p}: unknown {label} '{u}'; allowed: {', '.join(UNIT_FACTORS)}"
             )
-    x = data[:, 0] * UNIT_FACTORS[distance_units.lower()]
-    z = data[:, 1:].T * UNIT_FACTORS[unit]
+    x = data[0]
+    z = data[1:]
+    dfactor, zfactor = UNIT_FACTORS[distance_units.lower()], UNIT_FACTORS[unit]
+    if dfactor != 1.0:
+        x = x * dfactor
+    if zfactor != 1.0:
+        z *= zfactor  # in place: the table is ours
     names = None
     if header is not None and len(header) == ncol:
         # "left_mm" names the track "left"; the suffix is the unit, not part of the name

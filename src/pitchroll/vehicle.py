@@ -260,8 +260,11 @@ def load_vehicle(path_or_preset: str | Path) -> Vehicle:
         return preset(text_name)
     if not path.suffix and not path.exists():
         return preset(text_name)
-    if path.is_dir():
-        raise VehicleError(f"{path}: is a directory, not a vehicle TOML file")
+    from pitchroll.filecheck import check_regular_file
+    from pitchroll.limits import MAX_TOML_BYTES
+
+    # stat only: a FIFO or device is refused at once, a huge file before it is read
+    check_regular_file(path, "vehicle TOML", VehicleError, MAX_TOML_BYTES)
     try:
         raw = path.read_bytes()
     except OSError as exc:

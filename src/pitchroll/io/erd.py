@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pitchroll.errors import PitchrollWarning, ProfileError
+from pitchroll.io import parse_float
 from pitchroll.profile import DEFAULT_MAX_GAP_SAMPLES, RoadProfile
 
 #: Length units accepted in ``UNITSNAM`` and ``XUNITS``, with their factor to metres.
@@ -146,12 +147,15 @@ class _Header:
                 f"comma-separated fields ({layout})"
             )
         try:
-            ints = [int(float(t)) for t in tokens[:5]]
-            interval = float(tokens[5])
-        except ValueError:
+            numbers = [parse_float(t) for t in tokens[:6]]
+            if not all(np.isfinite(v) and v == int(v) for v in numbers[:5]):
+                raise ValueError("fields 1-5 must be whole numbers")
+            ints = [int(v) for v in numbers[:5]]
+            interval = numbers[5]
+        except (ValueError, OverflowError):
             raise ProfileError(
-                f"{p}, line 2: bad format line {line.strip()[:60]!r}: fields 1-6 must be "
-                f"numbers ({layout})"
+                f"{p}, line 2: bad format line {line.strip()[:60]!r}: fields 1-5 must be "
+                f"whole numbers and field 6 a number ({layout})"
             ) from None
         self.n_channels, self.n_points, _, self.bytes_per_record, self.data_type = ints
         self.interval = interval
@@ -192,9 +196,9 @@ class _Header:
 
 
 def _read_lines(p: Path) -> tuple[bytes, list[str]]:
-    from pitchroll.io import read_bytes
+    from pitchroll.io import check_text_head, read_bytes
 
-    raw = read_bytes(p)
+    raw = check_text_head(p, read_bytes(p), "an ERD file")  # UTF-8 byte-order mark dropped
     text = raw.decode("latin-1")
     lines = [line.rstrip("\r") for line in text.split("\n")]
     return raw, lines
@@ -202,37 +206,47 @@ def _read_lines(p: Path) -> tuple[bytes, list[str]]:
 
 def _text_data(p: Path, lines: list[str], start: int, n_channels: int) -> NDArray[np.float64]:
     """Scans after END as an array of shape (n_scans, n_channels)."""
-    values: list[float] = []
-    counts: list[tuple[int, int]] = []  # (line number, values on it)
+    from array import array
+
+    from pitchroll.limits import MAX_SAMPLES_PER_TRACK, check_samples
+
+    values: array[float] = array("d")  # 8 bytes a value, not a Python float's 32
+    most = (MAX_SAMPLES_PER_TRACK + 1) * n_channels
+    all_single = True  # one value per line so far
+    first_other: tuple[int, int] | None = None  # first line not holding a whole scan
+    last_line = start
     for index in range(start, len(lines)):
         stripped = lines[index].strip()
         if not stripped:
             continue
         tokens = [t for t in _DATA_SPLIT.split(stripped) if t]
         try:
-            row = [float(t) for t in tokens]
+            row = [parse_float(t) for t in tokens]
         except ValueError:
             raise ProfileError(
                 f"{p}, line {index + 1}: not a row of numbers: {stripped[:60]!r}"
             ) from None
         values.extend(row)
-        counts.append((index + 1, len(row)))
+        last_line = index + 1
+        all_single = all_single and len(row) == 1
+        if first_other is None and len(row) != n_channels:
+            first_other = (index + 1, len(row))
+        if len(values) > most:
+            check_samples(len(values) / n_channels, f"{p}: the text data", ProfileError)
     if not values:
         raise ProfileError(f"{p}, line {start}: no data after END")
-    one_per_line = all(c == 1 for _, c in counts)
-    if not one_per_line:
-        for lineno, c in counts:
-            if c != n_channels:
-                raise ProfileError(
-                    f"{p}, line {lineno}: {c} values where a scan has {n_channels} "
-                    f"(one per channel, line 2 field 1)"
-                )
+    if not all_single and first_other is not None:
+        lineno, c = first_other
+        raise ProfileError(
+            f"{p}, line {lineno}: {c} values where a scan has {n_channels} "
+            f"(one per channel, line 2 field 1)"
+        )
     if len(values) % n_channels:
         raise ProfileError(
-            f"{p}, line {counts[-1][0]}: {len(values)} values after END are not a whole "
+            f"{p}, line {last_line}: {len(values)} values after END are not a whole "
             f"number of {n_channels}-channel scans"
         )
-    return np.asarray(values, dtype=float).reshape(-1, n_channels)
+    return np.frombuffer(values, dtype=float).reshape(-1, n_channels).copy()
 
 
 def _binary_companion(p: Path) -> Path:
@@ -247,8 +261,15 @@ def _binary_companion(p: Path) -> Path:
 
 
 def _binary_data(p: Path, n_channels: int) -> tuple[Path, NDArray[np.float64]]:
+    from pitchroll.filecheck import check_regular_file
+    from pitchroll.limits import MAX_FILE_BYTES
+
     bin_path = _binary_companion(p)
-    raw = bin_path.read_bytes()
+    check_regular_file(bin_path, "binary ERD data", ProfileError, MAX_FILE_BYTES)
+    try:
+        raw = bin_path.read_bytes()
+    except OSError as exc:
+        raise ProfileError(f"{bin_path}: cannot read ({exc.strerror})") from None
     scan = 4 * n_channels
     if len(raw) == 0:
         raise ProfileError(f"{bin_path}: binary data file (for {p.name}) is empty")
@@ -339,11 +360,6 @@ def read_erd(
         units = [u or "m" for u in units]
     xunits_entry = header.single("XUNITS")
     if xunits_entry is None:
-        warnings.warn(
-            f"{p}: no XUNITS line; distances are taken to be in metres",
-            PitchrollWarning,
-            stacklevel=2,
-        )
         xunit, xfactor = "m", 1.0
     else:
         xunit = xunits_entry[1] or "m"
@@ -352,7 +368,9 @@ def read_erd(
     x0 = 0.0
     if xstart_entry is not None and xstart_entry[1]:
         try:
-            x0 = float(xstart_entry[1].split()[0].rstrip(","))
+            x0 = parse_float(xstart_entry[1].split()[0].rstrip(","))
+            if not np.isfinite(x0):
+                raise ValueError("not finite")
         except ValueError:
             raise ProfileError(
                 f"{p}, line {xstart_entry[0]}: XSTART {xstart_entry[1]!r} is not a number"
@@ -393,6 +411,16 @@ def read_erd(
         dfactor = _unit_factor(units[0], where_units, f"UNITSNAM (channel 1, {names[0]!r})")
         x = data[:, 0] * dfactor
     else:
+        if xunits_entry is None:
+            # only here: a distance channel carries its own unit (UNITSNAM)
+            warnings.warn(
+                f"{p}: no XUNITS line; distances are taken to be in metres",
+                PitchrollWarning,
+                stacklevel=2,
+            )
+        from pitchroll.limits import check_samples
+
+        check_samples(data.shape[0], f"{p}: the data", ProfileError)
         x = (x0 + header.interval * np.arange(data.shape[0], dtype=float)) * xfactor
 
     title = header.single("TITLE")

@@ -67,7 +67,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from pitchroll.errors import OptionError, PitchrollError
-from pitchroll.export import atomic_path
+from pitchroll.export import atomic_path, check_name, file_mode, shown
 from pitchroll.vehicle import Vehicle
 
 if TYPE_CHECKING:
@@ -190,12 +190,21 @@ class BatchParameters:
 
 
 # ----------------------------------------------------------------------------- inputs
-def expand_inputs(specs: Sequence[str | Path]) -> list[Path]:
+def expand_inputs(
+    specs: Sequence[str | Path], exclude: str | Path | None = None
+) -> list[Path]:
     """Profile files named by paths, folders (searched recursively) and glob patterns.
 
     A file named outright is taken whatever its suffix (the text reader is the
     fallback); files found in folders or by patterns must have a suffix of
     :func:`pitchroll.io.supported_suffixes`, and hidden files are left out.
+
+    Parameters
+    ----------
+    specs : sequence of str or Path
+    exclude : str or Path, optional
+        A folder whose files are never inputs (the batch's own OUTDIR, when it lies
+        inside an input folder: its ``results.csv`` is no profile).
 
     Returns
     -------
@@ -205,16 +214,18 @@ def expand_inputs(specs: Sequence[str | Path]) -> list[Path]:
     Raises
     ------
     OptionError
-        No specs, or a spec that matches no profile file.
+        No specs, a spec that matches no profile file, or a file name that is not
+        valid UTF-8 (no table can hold it; refused before anything is written).
     """
     from pitchroll.io import supported_suffixes
 
     if not specs:
         raise OptionError("no profile files or folders given")
     suffixes = set(supported_suffixes())
+    skip = Path(exclude).resolve() if exclude is not None else None
     found: set[Path] = set()
     for spec in specs:
-        text = str(spec)
+        text = os.fspath(spec)
         p = Path(text)
         matched: list[Path] = []
         if p.is_file():
@@ -228,11 +239,20 @@ def expand_inputs(specs: Sequence[str | Path]) -> list[Path]:
                     matched += [r for r in q.rglob("*") if _is_profile(r, suffixes, q)]
                 elif _is_profile(q, suffixes, q.parent):
                     matched.append(q)
-        if not matched:
+        resolved = [q.resolve() for q in matched]
+        if skip is not None:
+            resolved = [q for q in resolved if q != skip and skip not in q.parents]
+        if not resolved:
             allowed = ", ".join(sorted(suffixes))
             what = "no such file or folder" if not glob.has_magic(text) else "no match"
-            raise OptionError(f"{text}: no profile files matched ({what}; suffixes {allowed})")
-        found.update(q.resolve() for q in matched)
+            if matched:
+                what = f"only files inside --out {shown(exclude or '')}"
+            raise OptionError(
+                f"{shown(text)}: no profile files matched ({what}; suffixes {allowed})"
+            )
+        for q in resolved:
+            check_name(q)
+        found.update(resolved)
     return sorted(found)
 
 
@@ -353,12 +373,16 @@ def run_task(paths: Sequence[str], params: BatchParameters) -> dict[str, Any]:
 
 # ------------------------------------------------------------------------ the output
 def _fsync_write(path: Path, data: bytes) -> None:
-    """Write `data` to `path` atomically: temp file in the same folder, fsync, replace."""
+    """Write `data` to `path` atomically: temp file in the same folder, fsync, replace.
+
+    The file gets the umask's permissions, as :func:`pitchroll.export.atomic_path` gives.
+    """
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=path.suffix)
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
+            os.fchmod(fh.fileno(), file_mode())
             os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
@@ -366,8 +390,137 @@ def _fsync_write(path: Path, data: bytes) -> None:
         raise
 
 
+def _bad_part(part: Path, why: str) -> BatchError:
+    return BatchError(
+        f"{shown(part)}: not a pitchroll batch part ({why}); move it out of "
+        f"{shown(part.parent)} to analyse its files again"
+    )
+
+
+def _checked_part(part: Path) -> dict[str, Any]:
+    """A part file's content, checked field by field (a tampered part is refused)."""
+    try:
+        data = json.loads(part.read_bytes().decode("utf-8"))
+    except (OSError, ValueError) as exc:
+        raise _bad_part(part, f"not readable JSON: {error_text(exc)}") from None
+    if not isinstance(data, dict):
+        raise _bad_part(part, "not a JSON object")
+    for key in ("files", "results", "errors"):
+        if not isinstance(data.get(key), list):
+            raise _bad_part(part, f"no list '{key}'")
+    if not all(isinstance(f, str) for f in data["files"]):
+        raise _bad_part(part, "a file name that is not text")
+    for row in data["results"]:
+        if not isinstance(row, dict) or not isinstance(row.get("profile"), str):
+            raise _bad_part(part, "a result row without a profile")
+        for column in RESULT_COLUMNS[1:]:
+            value = row.get(column)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise _bad_part(part, f"a result row whose {column!r} is not a number")
+    for row in data["errors"]:
+        if not (isinstance(row, dict) and isinstance(row.get("profile"), str)
+                and isinstance(row.get("error"), str)):
+            raise _bad_part(part, "an error row without profile and error text")
+    return data
+
+
+def _read_run_file(run_file: Path) -> dict[str, Any]:
+    """The parameters recorded in run.json (a damaged or foreign one is refused)."""
+    try:
+        recorded = json.loads(run_file.read_bytes().decode("utf-8"))
+        if not isinstance(recorded, dict) or recorded.get("format") != _FORMAT:
+            raise ValueError
+        parameters = recorded["parameters"]
+        if not isinstance(parameters, dict) or not isinstance(parameters.get("vehicle"), dict):
+            raise ValueError
+        return parameters
+    except (OSError, ValueError, KeyError, TypeError):
+        raise OptionError(
+            f"--out {shown(run_file.parent)}: {RUN_FILE} is not a pitchroll batch record"
+        ) from None
+
+
+def check_output_folder(path: str | Path, params: BatchParameters) -> None:
+    """Refuse an OUTDIR that cannot take this batch, without writing anything.
+
+    Raises
+    ------
+    OptionError
+        The path is a file, its parent is missing or not writable, it is a folder that
+        is not writable, not empty and not a batch, or a batch made with other
+        parameters.
+    """
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise OptionError(f"--out {shown(p)}: is a file, not a folder")
+    if not p.exists():
+        parent = next((q for q in p.absolute().parents if q.exists()), Path("/"))
+        if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+            raise OptionError(
+                f"--out {shown(p)}: cannot create the folder ({shown(parent)} is not a "
+                "writable folder)"
+            )
+        return
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise OptionError(f"--out {shown(p)}: the folder is not writable")
+    run_file = p / RUN_FILE
+    if run_file.exists():
+        parameters = _read_run_file(run_file)
+        try:
+            diff = params.differences(parameters)
+        except (TypeError, ValueError, AttributeError):
+            raise OptionError(
+                f"--out {shown(p)}: {RUN_FILE} is not a pitchroll batch record"
+            ) from None
+        if diff:
+            raise OptionError(
+                f"--out {shown(p)}: made with other parameters ({'; '.join(diff)}); "
+                "resume with the same options or choose another folder"
+            )
+    elif any(q.name != ".lock" for q in p.iterdir()):
+        raise OptionError(
+            f"--out {shown(p)}: folder is not empty and holds no {RUN_FILE} (not a pitchroll "
+            "batch); choose a new or empty folder"
+        )
+
+
+def read_parts(
+    folder: str | Path,
+) -> tuple[dict[str, list[dict[str, Any]]], dict[str, dict[str, Any]]]:
+    """The latest outcome per profile in OUTDIR `folder`: result rows and error rows by path.
+
+    Raises
+    ------
+    BatchError
+        A part file that is not one pitchroll wrote (damaged or edited).
+    """
+    parts = Path(folder) / PARTS_DIR
+    results: dict[str, list[dict[str, Any]]] = {}
+    errors: dict[str, dict[str, Any]] = {}
+    if not parts.is_dir():
+        return results, errors
+    for part in sorted(q for q in parts.glob("*.json") if not q.name.startswith(".")):
+        data = _checked_part(part)
+        by_file: dict[str, list[dict[str, Any]]] = {f: [] for f in data["files"]}
+        for row in data["results"]:
+            by_file.setdefault(row["profile"], []).append(row)
+        failed = {row["profile"]: row for row in data["errors"]}
+        for f in by_file:  # later parts win (names sort by time)
+            if f in failed:
+                errors[f] = failed[f]
+                results.pop(f, None)
+            else:
+                results[f] = by_file[f]
+                errors.pop(f, None)
+    return results, errors
+
+
 class OutputFolder:
     """OUTDIR of a batch: run.json, parts/, the consolidated tables (see module docstring).
+
+    The folder is created, its lock taken, and only then are run.json and the folder's
+    content checked (:func:`check_output_folder`), so that two clients cannot both pass
+    the check and write.
 
     Parameters
     ----------
@@ -393,49 +546,36 @@ class OutputFolder:
 
     def _open(self) -> None:
         p = self.path
-        if p.exists() and not p.is_dir():
-            raise OptionError(f"--out {p}: is a file, not a folder")
+        check_output_folder(p, self.params)  # before creating anything
         try:
             p.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
-            raise OptionError(f"--out {p}: cannot create the folder ({exc.strerror})") from None
-        if not os.access(p, os.W_OK | os.X_OK):
-            raise OptionError(f"--out {p}: the folder is not writable")
-        run_file = p / RUN_FILE
-        if run_file.exists():
-            try:
-                recorded = json.loads(run_file.read_text())
-                if recorded.get("format") != _FORMAT:
-                    raise ValueError
-                parameters = recorded["parameters"]
-            except (ValueError, KeyError, TypeError):
-                raise OptionError(
-                    f"--out {p}: {RUN_FILE} is not a pitchroll batch record"
-                ) from None
-            diff = self.params.differences(parameters)
-            if diff:
-                raise OptionError(
-                    f"--out {p}: made with other parameters ({'; '.join(diff)}); "
-                    "resume with the same options or choose another folder"
-                )
-        elif any(q.name != ".lock" for q in p.iterdir()):
             raise OptionError(
-                f"--out {p}: folder is not empty and holds no {RUN_FILE} (not a pitchroll "
-                "batch); choose a new or empty folder"
-            )
+                f"--out {shown(p)}: cannot create the folder ({exc.strerror})"
+            ) from None
+        made_lock = not (p / ".lock").exists()
         self._lock()
-        if not run_file.exists():
-            record = {
-                "format": _FORMAT,
-                "version": _FORMAT_VERSION,
-                "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-                "parameters": self.params.to_dict(),
-                "units": RESULT_UNITS,
-            }
-            _fsync_write(run_file, (json.dumps(record, indent=2) + "\n").encode())
-        self.parts.mkdir(exist_ok=True)
-        for stale in self.parts.glob(".tmp-*"):  # from a client killed mid-write
-            stale.unlink(missing_ok=True)
+        try:
+            check_output_folder(p, self.params)  # again, now that no one else can write
+            run_file = p / RUN_FILE
+            if not run_file.exists():
+                record = {
+                    "format": _FORMAT,
+                    "version": _FORMAT_VERSION,
+                    "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                    "parameters": self.params.to_dict(),
+                    "units": RESULT_UNITS,
+                }
+                _fsync_write(run_file, (json.dumps(record, indent=2) + "\n").encode())
+            if not self.parts.is_dir():
+                self.parts.mkdir()
+            for stale in self.parts.glob(".tmp-*"):  # from a client killed mid-write
+                stale.unlink(missing_ok=True)
+        except BaseException:
+            self.close()
+            if made_lock and not (p / RUN_FILE).exists():
+                (p / ".lock").unlink(missing_ok=True)
+            raise
 
     def _lock(self) -> None:
         try:
@@ -448,7 +588,7 @@ class OutputFolder:
         except OSError:
             fh.close()
             raise OptionError(
-                f"--out {self.path}: another batch is writing into this folder right now"
+                f"--out {shown(self.path)}: another batch is writing into this folder right now"
             ) from None
         self._lock_fh = fh
 
@@ -463,40 +603,24 @@ class OutputFolder:
         """The folder of part files."""
         return self.path / PARTS_DIR
 
-    def _part_files(self) -> list[Path]:
-        return sorted(q for q in self.parts.glob("*.json") if not q.name.startswith("."))
-
     def read_parts(self) -> tuple[dict[str, list[dict[str, Any]]], dict[str, dict[str, Any]]]:
-        """The latest outcome per profile: result rows by path, error rows by path."""
-        results: dict[str, list[dict[str, Any]]] = {}
-        errors: dict[str, dict[str, Any]] = {}
-        for part in self._part_files():
-            try:
-                data = json.loads(part.read_text())
-            except (OSError, ValueError):
-                continue  # cannot happen with atomic parts; a damaged one is ignored
-            by_file: dict[str, list[dict[str, Any]]] = {f: [] for f in data["files"]}
-            for row in data["results"]:
-                by_file.setdefault(row["profile"], []).append(row)
-            failed = {row["profile"]: row for row in data["errors"]}
-            for f in by_file:  # later parts win (names sort by time)
-                if f in failed:
-                    errors[f] = failed[f]
-                    results.pop(f, None)
-                else:
-                    results[f] = by_file[f]
-                    errors.pop(f, None)
-        return results, errors
+        """The latest outcome per profile: result rows by path, error rows by path
+        (:func:`read_parts`)."""
+        return read_parts(self.path)
 
     def write_part(self, outcome: dict[str, Any]) -> Path:
         """Record one task's outcome atomically (temp file, fsync, os.replace)."""
         self._count += 1
         path = self.parts / f"{self._prefix}-{self._count:06d}.json"
-        _fsync_write(path, json.dumps(outcome, separators=(",", ":")).encode())
+        # ensure_ascii: a name's undecodable bytes (surrogate escapes) stay as \udcNN
+        _fsync_write(path, json.dumps(outcome, separators=(",", ":")).encode("ascii"))
         return path
 
     def consolidate(self) -> tuple[int, int]:
         """Write results.csv, results.parquet and errors.csv from the parts, atomically.
+
+        A profile name that is not valid UTF-8 (recorded by a version that did not refuse
+        such names) is written with its undecodable bytes as ``\\xNN``.
 
         Returns
         -------
@@ -506,11 +630,13 @@ class OutputFolder:
         import pandas as pd
 
         results, errors = self.read_parts()
-        rows = [row for f in sorted(results) for row in results[f]]
+        rows = [row | {"profile": shown(row["profile"])}
+                for f in sorted(results) for row in results[f]]
         table = pd.DataFrame(rows, columns=list(RESULT_COLUMNS))
         table = table.astype({"contact": "int64"} | {c: "float64" for c in RESULT_UNITS})
         table = table.sort_values(["profile", "contact"], kind="stable").reset_index(drop=True)
-        err = pd.DataFrame([errors[f] for f in sorted(errors)], columns=list(ERROR_COLUMNS))
+        err = pd.DataFrame([errors[f] | {"profile": shown(f)} for f in sorted(errors)],
+                           columns=list(ERROR_COLUMNS))
         with atomic_path(self.path / "results.csv") as tmp:
             table.to_csv(tmp, index=False)
         with atomic_path(self.path / "results.parquet") as tmp:
@@ -540,6 +666,9 @@ class BatchSummary:
         Wall time of the run [s].
     errors_this_run : int
         Files of this run that ended as error rows.
+    where : str
+        Where the files were analysed: ``"in-process"``, ``"embedded cluster"``,
+        ``"scheduler"``, ``"client"``, or ``"-"`` (nothing to do).
     """
 
     outdir: Path
@@ -550,6 +679,7 @@ class BatchSummary:
     n_errors: int = 0
     elapsed_s: float = 0.0
     errors_this_run: int = 0
+    where: str = "-"
 
 
 def groups_of(paths: Sequence[str], size: int) -> list[list[str]]:
@@ -570,6 +700,138 @@ def _collect_half_made_clients() -> None:
     gc.collect()
 
 
+def check_timeout(timeout_s: Any, option: str = "--timeout") -> float:
+    """A timeout [s]: a finite number > 0 (NaN, infinity and text are refused)."""
+    try:
+        value = float(timeout_s)
+    except (TypeError, ValueError):
+        value = math.nan
+    if isinstance(timeout_s, bool) or not (math.isfinite(value) and value > 0):
+        raise OptionError(f"{option} must be a finite number of seconds > 0, got {timeout_s!r}")
+    return value
+
+
+def check_scheduler_address(address: str) -> str:
+    """A scheduler address the client can dial (``tcp://HOST:PORT``; ``tls://`` with TLS set).
+
+    Raises
+    ------
+    OptionError
+        One line for an address that is no scheduler's: a web address (``http://``, the
+        dashboard's), an unknown scheme, no port, ``tls://`` without the Dask config's TLS
+        settings.
+    """
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+
+    text = str(address).strip()
+    option = f"--scheduler {shown(text)!r}"
+    scheme = text.split("://", 1)[0].lower() if "://" in text else "tcp"
+    if scheme in ("http", "https"):
+        raise OptionError(
+            f"{option}: a web address (the dashboard's); give the scheduler's own, "
+            "e.g. tcp://HOST:8786"
+        )
+    if scheme not in ("tcp", "tls"):
+        raise OptionError(f"{option}: bad address (scheme {scheme!r}; allowed: tcp://, tls://)")
+    try:
+        _, location = parse_address(text)
+        host, port = parse_host_port(location)
+    except (ValueError, TypeError) as exc:
+        raise OptionError(f"{option}: bad address ({str(exc).splitlines()[0]}); "
+                          "expected tcp://HOST:PORT") from None
+    if not host or port is None or not 0 < int(port) < 65536:
+        raise OptionError(f"{option}: bad address (no port); expected tcp://HOST:PORT")
+    if scheme == "tls" and _tls_context() is None:
+        raise OptionError(
+            f"{option}: tls:// needs TLS settings (distributed.comm.tls.ca-file, "
+            ".client.cert, .client.key in the Dask config); none are set"
+        )
+    return text if "://" in text else f"tcp://{text}"
+
+
+def _tls_context() -> Any:
+    from distributed.security import Security
+
+    try:
+        return Security().get_connection_args("client").get("ssl_context")
+    except Exception:  # noqa: BLE001 - unusable settings: as none
+        return None
+
+
+def probe_scheduler(address: str, timeout_s: float) -> dict[str, Any]:
+    """Ask `address` who it is, giving up after `timeout_s` in all (connect and answer).
+
+    A plain TCP listener or a web server accepts the connection and then says nothing a
+    Dask client understands; distributed's own client would wait far beyond its timeout
+    there. This probe bounds the whole exchange.
+
+    Returns
+    -------
+    dict
+        The scheduler's identity (``n_workers`` ...).
+
+    Raises
+    ------
+    OptionError
+        Nothing answered in time, or what answered is not a Dask scheduler.
+    """
+    import asyncio
+
+    from distributed.comm import connect
+
+    kwargs: dict[str, Any] = {}
+    if address.startswith("tls://"):
+        kwargs["ssl_context"] = _tls_context()
+
+    async def ask() -> Any:
+        comm = await connect(address, timeout=timeout_s, **kwargs)
+        try:
+            await comm.write({"op": "identity", "n_workers": 0, "reply": True})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    try:
+        reply = asyncio.run(asyncio.wait_for(ask(), timeout_s))
+    except (TimeoutError, OSError):
+        raise OptionError(
+            f"--scheduler {shown(address)}: no scheduler answered within {timeout_s:g} s"
+        ) from None
+    except Exception as exc:  # noqa: BLE001 - anything else a server said
+        raise OptionError(
+            f"--scheduler {shown(address)}: not a Dask scheduler ({error_text(exc)})"
+        ) from None
+    if not isinstance(reply, dict) or reply.get("type") != "Scheduler":
+        raise OptionError(f"--scheduler {shown(address)}: answered, but not as a Dask scheduler")
+    return reply
+
+
+@contextlib.contextmanager
+def _quiet_distributed() -> Iterator[None]:
+    """Silence distributed's loggers in this process: its reconnection errors, and the
+    workers' tracebacks after Ctrl-C, are replaced by pitchroll's one line."""
+    import logging
+
+    loggers = [logging.getLogger(name) for name in ("distributed", "tornado", "asyncio")]
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, levels, strict=True):
+            lg.setLevel(level)
+
+
+def _ignore_sigint() -> None:  # pragma: no cover - runs in the worker processes
+    """Worker processes leave Ctrl-C to the client (which cancels and closes them)."""
+    import signal
+
+    with contextlib.suppress(ValueError, OSError):
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 @contextlib.contextmanager
 def open_client(
     workers: int | None = None,
@@ -587,35 +849,48 @@ def open_client(
         Address of a running scheduler (``tcp://host:port``); the cluster's own
         settings (allowed failures, memory limits) then apply.
     timeout_s : float
-        Seconds to wait for the scheduler [s].
+        Seconds to wait for the scheduler to answer, and for it to have a worker [s].
 
     Raises
     ------
     OptionError
-        Both given, a bad worker count, a bad or unreachable address.
+        Both given, a bad worker count, a bad or unreachable address, a scheduler
+        without workers.
     """
     import logging
 
     import dask
     from distributed import Client, LocalCluster
 
+    timeout_s = check_timeout(timeout_s)
     if scheduler is not None:
         if workers is not None:
             raise OptionError("--workers applies to the embedded cluster, not to --scheduler")
-        try:
-            client = Client(scheduler, timeout=timeout_s, set_as_default=False)
-        except ValueError as exc:
-            _collect_half_made_clients()
-            raise OptionError(f"--scheduler {scheduler!r}: bad address ({exc})") from None
-        except OSError:
-            _collect_half_made_clients()
-            raise OptionError(
-                f"--scheduler {scheduler}: no scheduler answered within {timeout_s:g} s"
-            ) from None
-        try:
-            yield client
-        finally:
-            client.close()
+        address = check_scheduler_address(scheduler)
+        start = time.monotonic()
+        probe_scheduler(address, timeout_s)
+        with _quiet_distributed():
+            try:
+                remaining = max(timeout_s - (time.monotonic() - start), 1.0)
+                client = Client(address, timeout=remaining, set_as_default=False)
+            except (OSError, ValueError, TimeoutError) as exc:
+                _collect_half_made_clients()
+                raise OptionError(
+                    f"--scheduler {shown(address)}: could not connect within {timeout_s:g} s "
+                    f"({error_text(exc)})"
+                ) from None
+            try:
+                try:
+                    client.wait_for_workers(1, timeout=timeout_s)
+                except (TimeoutError, OSError):
+                    raise OptionError(
+                        f"--scheduler {shown(address)}: the scheduler has no workers (waited "
+                        f"{timeout_s:g} s); start some with `dask worker {address}`"
+                    ) from None
+                yield client
+            finally:
+                with contextlib.suppress(Exception):
+                    client.close(timeout=timeout_s)
         return
     n = (os.cpu_count() or 1) if workers is None else workers
     if not (isinstance(n, int) and n >= 1):
@@ -641,11 +916,21 @@ def open_client(
         try:
             client = Client(cluster, set_as_default=False)
             try:
+                with contextlib.suppress(Exception):
+                    client.run(_ignore_sigint)
                 yield client
             finally:
-                client.close()
+                with _quiet_distributed():
+                    client.close()
         finally:
-            cluster.close()
+            with _quiet_distributed():
+                cluster.close()
+
+
+#: Below this many files to analyse, a batch runs in this process: starting the embedded
+#: cluster costs ~2-3 s here (workers spawned, pitchroll imported in each), about what
+#: 100 sections of 1 km take on one core (benchmarks/bench_batch.py --small).
+IN_PROCESS_MAX_FILES = 100
 
 
 def run_batch(
@@ -661,13 +946,18 @@ def run_batch(
     progress: bool = False,
     on_task_done: Callable[[BatchSummary], None] | None = None,
     connect_timeout_s: float = CONNECT_TIMEOUT_S,
+    in_process: bool | None = None,
 ) -> BatchSummary:
     """Analyse every profile file into `outdir`, resuming what an earlier run left.
+
+    Nothing is created before the inputs, OUTDIR and the cluster are known to be usable:
+    a bad address, an unreachable scheduler or one without workers leaves no trace.
 
     Parameters
     ----------
     inputs : sequence of str or Path
-        Files, folders, glob patterns (:func:`expand_inputs`).
+        Files, folders, glob patterns (:func:`expand_inputs`); files inside `outdir`
+        are left out.
     params : BatchParameters
     outdir : str or Path
         Output folder (see the module docstring).
@@ -686,7 +976,12 @@ def run_batch(
     on_task_done : callable, optional
         Called with the running summary after each task's part is written.
     connect_timeout_s : float
-        Seconds to wait for `scheduler` [s].
+        Seconds to wait for `scheduler`, for it to have a worker, and, during the run,
+        for a lost scheduler or a cluster without workers before giving up [s].
+    in_process : bool, optional
+        Analyse in this process instead of on Dask workers. Default: when none of
+        `workers`, `scheduler`, `client` is given and at most
+        :data:`IN_PROCESS_MAX_FILES` files are left to analyse.
 
     Returns
     -------
@@ -696,30 +991,131 @@ def run_batch(
     """
     if not (isinstance(files_per_task, int) and files_per_task >= 1):
         raise OptionError(f"--files-per-task must be an integer >= 1, got {files_per_task!r}")
-    files = [str(p) for p in expand_inputs(inputs)]
+    timeout_s = check_timeout(connect_timeout_s)
+    if scheduler is not None:
+        check_scheduler_address(scheduler)
+    check_output_folder(outdir, params)
+    files = [str(p) for p in expand_inputs(inputs, exclude=outdir)]
     start = time.perf_counter()
-    out = OutputFolder(outdir, params)
-    try:
-        results, errors = out.read_parts()
-        finished = set(results) if retry_errors else set(results) | set(errors)
-        todo = [f for f in files if f not in finished]
+    before = read_parts(outdir)  # read only, to know whether a cluster is needed
+    todo = _todo(files, before, retry_errors)
+    if in_process is None:
+        in_process = (client is None and scheduler is None and workers is None
+                      and len(todo) <= IN_PROCESS_MAX_FILES)
+    with contextlib.ExitStack() as stack:
+        if todo and not in_process and client is None:
+            client = stack.enter_context(open_client(workers, scheduler, timeout_s))
+            where = "scheduler" if scheduler is not None else "embedded cluster"
+        else:
+            where = "in-process" if in_process else "client"
+        out = OutputFolder(outdir, params)
+        stack.callback(out.close)
+        todo = _todo(files, out.read_parts(), retry_errors)  # now under the lock
         summary = BatchSummary(outdir=out.path, n_inputs=len(files),
-                               n_skipped=len(files) - len(todo))
+                               n_skipped=len(files) - len(todo), where=where if todo else "-")
         try:
-            if todo:
-                if client is not None:
-                    _run(client, todo, params, out, files_per_task, progress, on_task_done,
-                         summary)
-                else:
-                    with open_client(workers, scheduler, connect_timeout_s) as own:
-                        _run(own, todo, params, out, files_per_task, progress, on_task_done,
-                             summary)
+            if todo and in_process:
+                _run_here(todo, params, out, files_per_task, progress, on_task_done, summary)
+            elif todo:
+                assert client is not None
+                _run(client, todo, params, out, files_per_task, progress, on_task_done,
+                     summary, timeout_s)
         finally:
             summary.n_results, summary.n_errors = out.consolidate()
             summary.elapsed_s = time.perf_counter() - start
-    finally:
-        out.close()
     return summary
+
+
+def _todo(
+    files: list[str],
+    done: tuple[dict[str, Any], dict[str, Any]],
+    retry_errors: bool,
+) -> list[str]:
+    results, errors = done
+    finished = set(results) if retry_errors else set(results) | set(errors)
+    return [f for f in files if f not in finished]
+
+
+class _Recorder:
+    """Writes each task's part, counts, drives the progress bar and the callback."""
+
+    def __init__(self, out: OutputFolder, summary: BatchSummary, total: int, progress: bool,
+                 on_task_done: Callable[[BatchSummary], None] | None) -> None:
+        from tqdm import tqdm
+
+        self.out, self.summary, self.on_task_done = out, summary, on_task_done
+        self.bar = tqdm(total=total, unit="file", disable=not progress, file=sys.stderr,
+                        dynamic_ncols=True, smoothing=0.1)
+
+    def __call__(self, outcome: dict[str, Any]) -> None:
+        self.out.write_part(outcome)
+        self.summary.n_done += len(outcome["files"])
+        self.summary.errors_this_run += len(outcome["errors"])
+        self.bar.set_postfix(errors=self.summary.errors_this_run, refresh=False)
+        self.bar.update(len(outcome["files"]))
+        if self.on_task_done is not None:
+            self.on_task_done(self.summary)
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+def _run_here(
+    todo: list[str],
+    params: BatchParameters,
+    out: OutputFolder,
+    files_per_task: int,
+    progress: bool,
+    on_task_done: Callable[[BatchSummary], None] | None,
+    summary: BatchSummary,
+) -> None:
+    """The same tasks as on the workers, one after the other in this process."""
+    record = _Recorder(out, summary, len(todo), progress, on_task_done)
+    try:
+        for group in groups_of(todo, files_per_task):
+            record(run_task(group, params))
+    finally:
+        record.close()
+
+
+class _Watchdog:
+    """Gives up on a cluster that lost its scheduler, or all its workers, for `timeout_s`."""
+
+    def __init__(self, client: Client, timeout_s: float) -> None:
+        self.client, self.timeout_s = client, timeout_s
+        self._lost: float | None = None
+        self._empty: float | None = None
+
+    def lost(self) -> bool:
+        """Whether the client has lost its scheduler (it may still be reconnecting)."""
+        return str(getattr(self.client, "status", "running")) not in ("running", "newly-created")
+
+    def check(self) -> None:
+        now = time.monotonic()
+        if self.lost():
+            self._lost = self._lost if self._lost is not None else now
+            if now - self._lost > self.timeout_s:
+                raise self.lost_error()
+        else:
+            self._lost = None
+        identity = getattr(self.client, "_scheduler_identity", None)  # refreshed every 2 s
+        n_workers = identity.get("n_workers") if isinstance(identity, dict) else None
+        if n_workers == 0:
+            self._empty = self._empty if self._empty is not None else now
+            if now - self._empty > self.timeout_s:
+                raise BatchError(
+                    f"the batch stopped: the cluster has had no workers for "
+                    f"{self.timeout_s:g} s (all gone); finished files are kept, start "
+                    "workers and rerun the same command to resume"
+                )
+        else:
+            self._empty = None
+
+    def lost_error(self) -> BatchError:
+        return BatchError(
+            f"the batch stopped: lost the scheduler (no connection for {self.timeout_s:g} s); "
+            "finished files are kept, rerun the same command to resume"
+        )
 
 
 def _run(
@@ -731,13 +1127,14 @@ def _run(
     progress: bool,
     on_task_done: Callable[[BatchSummary], None] | None,
     summary: BatchSummary,
+    timeout_s: float = CONNECT_TIMEOUT_S,
 ) -> None:
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
-    from tqdm import tqdm
 
     token = f"{os.getpid()}-{time.time_ns()}"
     counter = iter(range(10**12))
+    watchdog = _Watchdog(client, timeout_s)
 
     def submit(group: list[str]) -> Any:
         key = f"pitchroll-batch-{token}-{next(counter)}"
@@ -745,46 +1142,53 @@ def _run(
         pending[str(future.key)] = (group, future)
         return future
 
+    def failed(exc: Exception) -> BatchError:
+        if watchdog.lost():
+            return watchdog.lost_error()
+        return BatchError(f"the batch stopped: a task failed ({error_text(exc)}); "
+                          "finished files are kept, rerun to resume")
+
+    def wait(future: Any) -> None:
+        while not future.done():
+            watchdog.check()
+            time.sleep(0.02)
+
     pending: dict[str, tuple[list[str], Any]] = {}
     suspects: list[str] = []
     queue = as_completed([], loop=client.loop)
-    bar = tqdm(total=len(todo), unit="file", disable=not progress, file=sys.stderr,
-               dynamic_ncols=True, smoothing=0.1)
-
-    def record(outcome: dict[str, Any]) -> None:
-        out.write_part(outcome)
-        summary.n_done += len(outcome["files"])
-        summary.errors_this_run += len(outcome["errors"])
-        bar.set_postfix(errors=summary.errors_this_run, refresh=False)
-        bar.update(len(outcome["files"]))
-        if on_task_done is not None:
-            on_task_done(summary)
+    record = _Recorder(out, summary, len(todo), progress, on_task_done)
 
     try:
         for group in groups_of(todo, files_per_task):
             queue.add(submit(group))
-        for future in queue:
-            group, _ = pending.pop(str(future.key))
-            try:
-                outcome = future.result()
-            except KilledWorker:
-                if len(group) > 1:  # find the culprit: one task per file
-                    for path in group:
-                        queue.add(submit([path]))
-                else:
-                    # a file alone on a dying worker may only have shared it with the
-                    # culprit: judge it again later, alone on the cluster
-                    suspects.append(group[0])
+        while not queue.is_empty():
+            batch = queue.next_batch(block=False)
+            if not batch:  # poll, so that a lost cluster is noticed within the timeout
+                watchdog.check()
+                time.sleep(0.02)
                 continue
-            except Exception as exc:
-                raise BatchError(f"the batch stopped: a task failed ({error_text(exc)}); "
-                                 "finished files are kept, rerun to resume") from exc
-            finally:
-                future.release()
-            record(outcome)
+            for future in batch:
+                group, _ = pending.pop(str(future.key))
+                try:
+                    outcome = future.result()
+                except KilledWorker:
+                    if len(group) > 1:  # find the culprit: one task per file
+                        for path in group:
+                            queue.add(submit([path]))
+                    else:
+                        # a file alone on a dying worker may only have shared it with the
+                        # culprit: judge it again later, alone on the cluster
+                        suspects.append(group[0])
+                    continue
+                except Exception as exc:
+                    raise failed(exc) from exc
+                finally:
+                    future.release()
+                record(outcome)
         for path in suspects:  # one at a time: a worker death now has a single suspect
             future = submit([path])
             try:
+                wait(future)
                 outcome = future.result()
             except KilledWorker as exc:
                 outcome = {"files": [path], "results": [], "errors": [{
@@ -792,15 +1196,15 @@ def _run(
                     "error": f"the worker analysing this file died repeatedly ({exc})",
                 }]}
             except Exception as exc:
-                raise BatchError(f"the batch stopped: a task failed ({error_text(exc)}); "
-                                 "finished files are kept, rerun to resume") from exc
+                raise failed(exc) from exc
             finally:
                 pending.pop(str(future.key), None)
                 future.release()
             record(outcome)
     except BaseException:
-        with contextlib.suppress(Exception):
-            client.cancel([f for _, f in pending.values()], force=True)
+        if not watchdog.lost():
+            with contextlib.suppress(Exception):
+                client.cancel([f for _, f in pending.values()], force=True)
         raise
     finally:
-        bar.close()
+        record.close()

@@ -43,7 +43,7 @@ def check_samples(n: float, what: str, error: type[Exception] = ProfileError) ->
     """
     if not math.isfinite(n) or n > MAX_SAMPLES_PER_TRACK:
         size = "an unbounded number of" if not math.isfinite(n) else f"{n:.3g}"
-        need = "" if not math.isfinite(n) else f" ({_bytes(8.0 * n)} per track)"
+        need = "" if not math.isfinite(8.0 * n) else f" ({_bytes(8.0 * n)} per track)"
         raise error(
             f"{what} would make {size} samples per track{need}; the limit is "
             f"{MAX_SAMPLES_PER_TRACK} samples per track"

@@ -69,7 +69,7 @@ def plot_psd(
                 ls="--",
                 color=line.get_color(),
                 lw=1.0,
-                label=f"fit G_d(n_0)={gd0 * 1e6:.3g}e-6 m^3, w={w:.2f}",
+                label=f"fit G_d(n_0)={gd0:.3g} m^3, w={w:.2f}",
             )
     if iso_classes:
         for k in range(7):

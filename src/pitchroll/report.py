@@ -293,7 +293,7 @@ def _analyze_road(
     try:
         road.spectrum = roughness.psd(profile)
         fit = roughness.iso8608_fit(road.spectrum)
-        road.iso_class = tuple(fit.iso_class)
+        road.iso_class = tuple(fit.label(t) for t in range(len(fit.quality)))  # class + quality
         road.gd_n0_m3 = tuple(float(g) for g in fit.gd_n0_m3)
         road.waviness = tuple(float(w) for w in fit.waviness)
     except ProfileError as exc:

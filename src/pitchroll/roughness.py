@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
@@ -140,7 +140,7 @@ def golden_car_transition(dx_m: float) -> tuple[NDArray[np.float64], NDArray[np.
     """
     a, b = golden_car_state_space()
     st = _expm(a * (dx_m / GOLDEN_CAR.speed))
-    pr = np.linalg.solve(a, (st - np.eye(4)) @ b)
+    pr = np.asarray(np.linalg.solve(a, (st - np.eye(4)) @ b), dtype=float)
     st.setflags(write=False)
     pr.setflags(write=False)
     return st, pr
@@ -657,26 +657,126 @@ def band_smooth(
     return centres, (sums / counts).reshape(*v.shape[:-1], uniq.size)
 
 
+#: Largest |w - 2| for which a class is given [-] (see :func:`iso8608_fit`).
+ISO8608_MAX_WAVINESS_DEVIATION = 0.5
+#: Shortest fitted band, as the ratio of its upper to its lower end [-]: one decade.
+ISO8608_MIN_BAND_RATIO = 10.0
+#: Largest r.m.s. scatter of the band levels about the fitted line [decades]: log10(2),
+#: half the width of a class (a factor 4).
+ISO8608_MAX_RESIDUAL_DEX = math.log10(2.0)
+#: Below this r.m.s. elevation in the fit band the track is flat [m] (1 nm: no profiler
+#: resolves it; it is the rounding of the stored numbers, e.g. 1e-13 m on 583 m heights).
+FLAT_RMS_M = 1e-9
+#: Quality flags of an ISO 8608 fit.
+ISOQuality = Literal["ok", "not classifiable", "flat"]
+
+
 @dataclass(frozen=True)
 class ISOFit:
-    """Least-squares ISO 8608 fit per track.
+    """Least-squares ISO 8608 fit per track, with its quality.
 
     Parameters
     ----------
     gd_n0_m3 : ndarray, shape (n_tracks,)
-        Fitted G_d(n_0) [m^3] at n_0 = 0.1 cycles/m.
+        Fitted G_d(n_0) [m^3] at n_0 = 0.1 cycles/m (0 for a flat track).
     waviness : ndarray, shape (n_tracks,)
-        Fitted w [-].
-    iso_class : tuple of str
-        ISO 8608 class of each fitted G_d(n_0) (:func:`iso8608_class`).
+        Fitted w [-] (NaN for a flat track).
+    iso_class : tuple of (str or None)
+        ISO 8608 class of each track where the fit allows one (quality ``"ok"``),
+        else None.
     band_cycles_per_m : (float, float)
-        Frequency band actually fitted [cycles/m].
+        Frequency band actually fitted [cycles/m]: the lowest and highest band centre used.
+    usable_band_cycles_per_m : (float, float)
+        The record's usable range [cycles/m]: ISO 8608's band narrowed to
+        ``[3 / Welch segment, 0.8 * Nyquist]`` (or to the band asked for).
+    n_bands : int
+        Number of (third-)octave bands in the fit.
+    residual_dex : ndarray, shape (n_tracks,)
+        R.m.s. scatter of the band levels about the fitted line [decades of G_d].
+    nominal_class : tuple of (str or None)
+        The class of the fitted G_d(n_0) alone (:func:`iso8608_class`), whatever the
+        quality; None for a flat track. For information only: where ``quality`` is
+        not ``"ok"`` it is not an ISO 8608 class of the road.
+    quality : tuple of str
+        ``"ok"``, ``"not classifiable"`` or ``"flat"`` per track.
+    reasons : tuple of tuple of str
+        Why a track is not classifiable (empty when ``"ok"``), one clause each.
     """
 
     gd_n0_m3: NDArray[np.float64]
     waviness: NDArray[np.float64]
-    iso_class: tuple[str, ...]
+    iso_class: tuple[str | None, ...]
     band_cycles_per_m: tuple[float, float]
+    usable_band_cycles_per_m: tuple[float, float] = (math.nan, math.nan)
+    n_bands: int = 0
+    residual_dex: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    nominal_class: tuple[str | None, ...] = ()
+    quality: tuple[str, ...] = ()
+    reasons: tuple[tuple[str, ...], ...] = ()
+
+    def describe(self, track: int) -> str:
+        """One line on one track's class and fit, e.g. ``"ISO 8608 class B (w 2.44 ...)"``."""
+        lo, hi = self.band_cycles_per_m
+        if self.quality[track] == "flat":
+            return (
+                "ISO 8608: flat (no roughness in the fit band, r.m.s. below "
+                f"{FLAT_RMS_M:g} m): smoother than class A, no spectrum to fit"
+            )
+        fit = (
+            f"G_d(n_0) {self.gd_n0_m3[track]:.4g} m^3, w {self.waviness[track]:.2f}, "
+            f"fit {lo:.3g}-{hi:.3g} cycles/m, scatter {self.residual_dex[track]:.2f} decades"
+        )
+        if self.quality[track] == "ok":
+            return f"ISO 8608 class {self.iso_class[track]} ({fit})"
+        return f"ISO 8608 not classifiable ({fit}: {'; '.join(self.reasons[track])})"
+
+    def label(self, track: int) -> str:
+        """Short table entry: ``"B (fit 0.0157-1.6 cycles/m)"``, ``"not classifiable (...)"``
+        or ``"flat (smoother than A)"``."""
+        lo, hi = self.band_cycles_per_m
+        if self.quality[track] == "flat":
+            return "flat (smoother than A)"
+        if self.quality[track] == "ok":
+            return f"{self.iso_class[track]} (fit {lo:.3g}-{hi:.3g} cycles/m)"
+        return (
+            f"not classifiable ({'; '.join(self.reasons[track])}; fit {lo:.3g}-{hi:.3g} cycles/m)"
+        )
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain-Python form for JSON (None for undefined numbers, never NaN)."""
+
+        def num(v: float) -> float | None:
+            return float(v) if math.isfinite(v) else None
+
+        return {
+            "iso8608_class": list(self.iso_class),
+            "iso8608_quality": list(self.quality),
+            "iso8608_reasons": [list(r) for r in self.reasons],
+            "gd_n0_m3": [num(v) for v in self.gd_n0_m3],
+            "waviness": [num(v) for v in self.waviness],
+            "fit_residual_dex": [num(v) for v in self.residual_dex],
+            "fit_band_cycles_per_m": [num(v) for v in self.band_cycles_per_m],
+            "fit_bands": self.n_bands,
+            "usable_band_cycles_per_m": [num(v) for v in self.usable_band_cycles_per_m],
+        }
+
+
+def _fit_quality(
+    waviness: float, residual_dex: float, band: tuple[float, float], usable: tuple[float, float]
+) -> tuple[str, ...]:
+    """The rules of :func:`iso8608_fit` a fit breaks, one short clause each."""
+    reasons = []
+    lo, hi = band
+    if not abs(waviness - 2.0) <= ISO8608_MAX_WAVINESS_DEVIATION:
+        reasons.append(f"|w - 2| > {ISO8608_MAX_WAVINESS_DEVIATION:g}")
+    if hi / lo < ISO8608_MIN_BAND_RATIO * (1 - 1e-9):
+        reasons.append("fit band < 1 decade")
+    if not (lo * (1 - 1e-9) <= N0_CYCLES_PER_M <= hi * (1 + 1e-9)):
+        why = "record too short" if usable[0] > N0_CYCLES_PER_M else "spacing too coarse"
+        reasons.append(f"n_0 outside the fit band: G_d(n_0) extrapolated ({why})")
+    if not residual_dex <= ISO8608_MAX_RESIDUAL_DEX:
+        reasons.append(f"scatter > {ISO8608_MAX_RESIDUAL_DEX:.2f} decades")
+    return tuple(reasons)
 
 
 def iso8608_fit(
@@ -685,34 +785,64 @@ def iso8608_fit(
     band_cycles_per_m: tuple[float, float] | None = None,
     bands: BandSmoothing = "third-octave",
 ) -> ISOFit:
-    """Fit ``G_d(n) = G_d(n_0) (n/n_0)^-w`` to a PSD by least squares in log-log [ISO8608].
+    """Fit ``G_d(n) = G_d(n_0) (n/n_0)^-w`` to a PSD by least squares in log-log, and judge it.
 
     The PSD is first averaged in third-octave (or octave) bands so that every band
     weighs the same in ``log10 G = log10 G_d(n_0) - w log10(n/n_0)``; the fit uses
-    the band centres inside `band_cycles_per_m`. The default band is ISO 8608's
-    0.011-2.83 cycles/m, narrowed to ``[3 / segment, 0.8 * Nyquist]`` where the
+    the band centres inside the usable range: ISO 8608's 0.011-2.83 cycles/m (or
+    `band_cycles_per_m`), narrowed to ``[3 / segment, 0.8 * Nyquist]`` where the
     Welch estimate is reliable.
+
+    A class is given only where the fit supports it ([ISO8608] defines the classes
+    on lines of slope w = 2, by their level at n_0 = 0.1 cycles/m). A track is
+    ``"not classifiable"`` when any of these holds (each stated in ``reasons``):
+
+    - ``|w - 2| > 0.5`` (:data:`ISO8608_MAX_WAVINESS_DEVIATION`): one decade either
+      side of n_0 the fitted line departs from the class line through the same
+      G_d(n_0) by ``10^|w - 2|``; up to 0.5 (a factor 3.2) that stays within the
+      factor 4 of one class, beyond it the same road would fall into different
+      classes at the two ends of the band;
+    - the fitted band spans less than one decade (:data:`ISO8608_MIN_BAND_RATIO`):
+      w is then poorly determined (the Belgian block's 10 m give 0.32-2.5 cycles/m);
+    - n_0 lies outside the fitted band: G_d(n_0), and so the class, would be an
+      extrapolation beyond what the record measures (a record shorter than about
+      30 m has no reliable content at n_0 with the default segments);
+    - the band levels scatter more than ``log10 2`` decades (r.m.s., half a class
+      width) about the line (:data:`ISO8608_MAX_RESIDUAL_DEX`): the PSD is not the
+      straight line a class describes, or its estimate too noisy.
+
+    A track whose PSD holds less than :data:`FLAT_RMS_M` r.m.s. in the usable range is
+    ``"flat"`` (G_d(n_0) = 0, w undefined): a constant or linear profile.
 
     Parameters
     ----------
     spectrum : PSDResult
     band_cycles_per_m : (float, float), optional
-        Fit band [cycles/m].
+        Fit band [cycles/m]; it is still narrowed to the record's usable range.
     bands : {"octave", "third-octave"}
 
     Raises
     ------
     ProfileError
         Fewer than 3 bands fall in the fit band (profile too short or too coarse).
+    OptionError
+        A fit band that is not ``0 < low < high``.
     """
     n = spectrum.n_cycles_per_m
-    if band_cycles_per_m is None:
-        lo = max(ISO8608_BAND_CYCLES_PER_M[0], 3.0 / spectrum.segment_m)
-        hi = min(ISO8608_BAND_CYCLES_PER_M[1], 0.8 * n[-1])
-    else:
-        lo, hi = band_cycles_per_m
+    lo, hi = ISO8608_BAND_CYCLES_PER_M if band_cycles_per_m is None else band_cycles_per_m
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise OptionError(f"ISO 8608 fit band {lo!r}-{hi!r} cycles/m: allowed 0 < low < high")
+    lo = max(lo, 3.0 / spectrum.segment_m)
+    hi = min(hi, 0.8 * n[-1])
+    usable = (float(lo), float(hi))
     centres, smoothed = band_smooth(n, spectrum.gd_m3, bands)
-    keep = (centres >= lo) & (centres <= hi) & np.all(smoothed > 0, axis=0)
+    inside = (centres >= lo) & (centres <= hi)
+    # r.m.s. elevation in the usable range, by Parseval on the raw PSD [m]
+    dn = float(n[1] - n[0]) if n.size > 1 else 1.0
+    in_band = (n >= lo) & (n <= hi)
+    rms_m = np.sqrt(np.sum(spectrum.gd_m3[:, in_band], axis=1) * dn)
+    flat = rms_m < FLAT_RMS_M
+    keep = inside & np.all((smoothed > 0) | flat[:, None], axis=0)
     if keep.sum() < 3:
         raise ProfileError(
             f"only {int(keep.sum())} {bands} bands between {lo:.3g} and {hi:.3g} cycles/m; "
@@ -720,13 +850,32 @@ def iso8608_fit(
         )
     xlog = np.log10(centres[keep] / N0_CYCLES_PER_M)
     design = np.column_stack([np.ones_like(xlog), -xlog])
-    coef, *_ = np.linalg.lstsq(design, np.log10(smoothed[:, keep]).T, rcond=None)
-    gd0 = 10.0 ** coef[0]
+    with np.errstate(divide="ignore"):
+        ylog = np.log10(np.where(flat[:, None], 1.0, smoothed[:, keep]))
+    coef, *_ = np.linalg.lstsq(design, ylog.T, rcond=None)
+    residual = np.sqrt(np.mean((ylog.T - design @ coef) ** 2, axis=0))
+    gd0 = np.where(flat, 0.0, 10.0 ** coef[0])
+    w = np.where(flat, np.nan, coef[1])
+    residual = np.where(flat, np.nan, residual)
+    band = (float(centres[keep][0]), float(centres[keep][-1]))
+    quality: list[str] = []
+    reasons: list[tuple[str, ...]] = []
+    for t in range(gd0.size):
+        why = () if flat[t] else _fit_quality(float(w[t]), float(residual[t]), band, usable)
+        quality.append("flat" if flat[t] else "not classifiable" if why else "ok")
+        reasons.append(why)
+    nominal = tuple(None if f else iso8608_class(float(g)) for f, g in zip(flat, gd0, strict=True))
     return ISOFit(
         gd_n0_m3=gd0,
-        waviness=coef[1],
-        iso_class=tuple(iso8608_class(float(g)) for g in gd0),
-        band_cycles_per_m=(float(centres[keep][0]), float(centres[keep][-1])),
+        waviness=w,
+        iso_class=tuple(c if q == "ok" else None for c, q in zip(nominal, quality, strict=True)),
+        band_cycles_per_m=band,
+        usable_band_cycles_per_m=usable,
+        n_bands=int(keep.sum()),
+        residual_dex=residual,
+        nominal_class=nominal,
+        quality=tuple(quality),
+        reasons=tuple(reasons),
     )
 
 
@@ -739,7 +888,8 @@ class CoherenceResult:
     n_cycles_per_m : ndarray, shape (n_freq,)
         Spatial frequencies [cycles/m], zero excluded.
     coherence : ndarray, shape (n_freq,)
-        |G_LR|^2 / (G_LL G_RR) [-], in [0, 1].
+        |G_LR|^2 / (G_LL G_RR) [-], in [0, 1]; NaN where a track has no power
+        (undefined, e.g. a flat track).
     segment_m : float
         Welch segment length used [m].
     """
@@ -793,14 +943,16 @@ def coherence(
         segment_m = min(DEFAULT_WELCH_SEGMENT_M, profile.length_m / MIN_COHERENCE_SEGMENTS)
     nperseg = _welch_nperseg(profile, segment_m)
     tracks = np.diff(profile.elevation_m, axis=1) if prewhiten else profile.elevation_m
-    n, coh = signal.coherence(
-        tracks[0],
-        tracks[1],
-        fs=1.0 / profile.dx_m,
-        window="hann",
-        nperseg=nperseg,
-        detrend="linear",
-    )
+    # 0 / 0 where a track has no power (a flat track): NaN, said rather than warned
+    with np.errstate(invalid="ignore", divide="ignore"):
+        n, coh = signal.coherence(
+            tracks[0],
+            tracks[1],
+            fs=1.0 / profile.dx_m,
+            window="hann",
+            nperseg=nperseg,
+            detrend="linear",
+        )
     return CoherenceResult(
         n_cycles_per_m=n[1:], coherence=coh[1:], segment_m=nperseg * profile.dx_m
     )

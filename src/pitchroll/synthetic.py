@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pitchroll.errors import OptionError
+from pitchroll.limits import check_samples
 from pitchroll.profile import MIN_SAMPLES, RoadProfile
 from pitchroll.roughness import N0_CYCLES_PER_M, iso8608_gd_n0, iso8608_psd
 
@@ -115,7 +116,9 @@ def synthesize(
     Parameters
     ----------
     length_m : float
-        Length [m]; the profile has ``round(length / dx) + 1`` samples (>= 16).
+        Length [m]; the profile has ``round(length / dx) + 1`` samples, at least 16
+        and at most :data:`pitchroll.limits.MAX_SAMPLES_PER_TRACK` (checked before
+        anything is allocated).
     dx_m : float
         Spacing [m], > 0.
     iso_class : str, optional
@@ -151,7 +154,11 @@ def synthesize(
         raise OptionError(f"spacing dx must be > 0 m, got {dx_m!r}")
     if not (math.isfinite(length_m) and length_m > 0):
         raise OptionError(f"length must be > 0 m, got {length_m!r}")
-    n_samples = int(round(length_m / dx_m)) + 1
+    n_samples = check_samples(
+        round(length_m / dx_m) + 1 if math.isfinite(length_m / dx_m) else math.inf,
+        f"length {length_m:g} m at dx {dx_m:g} m",
+        OptionError,
+    )
     if n_samples < MIN_SAMPLES:
         raise OptionError(
             f"length {length_m:g} m at dx {dx_m:g} m gives {n_samples} samples; "

@@ -31,7 +31,13 @@ def parse_number(value: str | None, option: str, *, positive: bool = False) -> f
 
 @click.command("iri")
 @click.argument("profile")
-@click.option("--segment", "segment", required=True, help="Segment length [m], > 0.")
+@click.option(
+    "--segment",
+    "segment",
+    default=None,
+    help="Segment length [m], >= the spacing [default: the whole profile as one segment]. "
+    "What is left after the last complete segment is reported as a partial one.",
+)
 @click.option("--start", "start", default=None, help="Start of the first segment [m].")
 @click.option(
     "--ltpp", is_flag=True, help="LTPP convention: 300 mm moving average instead of 250 mm."
@@ -40,12 +46,26 @@ def parse_number(value: str | None, option: str, *, positive: bool = False) -> f
 @profile_options
 @handle_errors
 def command(
-    profile: str, segment: str, start: str | None, ltpp: bool, as_json: bool, units: str | None
+    profile: str,
+    segment: str | None,
+    start: str | None,
+    ltpp: bool,
+    as_json: bool,
+    units: str | None,
 ) -> None:
-    """IRI [m/km] of every track of PROFILE in consecutive segments (golden car, 80 km/h)."""
+    """IRI [m/km] of every track of PROFILE in consecutive segments (golden car, 80 km/h).
+
+    The last, shorter segment (what is left after the last complete one) is listed,
+    marked partial, and left out of the mean.
+    """
     segment_m = parse_number(segment, "--segment", positive=True)
     start_m = parse_number(start, "--start")
     road = read_profile_file(profile, units)
+    if segment_m is not None and segment_m < road.dx_m * (1 - 1e-9):
+        fail(
+            f"--segment: got {segment!r} m, shorter than the spacing {road.dx_m:g} m of "
+            f"{profile}; allowed: >= {road.dx_m:g} m"
+        )
     from pitchroll.roughness import iri
 
     result = iri(road, segment_m, start_m=start_m, convention="ltpp" if ltpp else "astm")
@@ -65,8 +85,12 @@ def command(
         row += " ".join(f"{v:20.4f}" for v in result.iri_m_per_km[:, j])
         if two:
             row += f" {result.mri_m_per_km[j]:14.4f}"
+        if result.partial[j]:
+            row += f"  partial ({result.length_m[j]:.4g} m, not in the mean)"
         click.echo(row)
     tail = f"{'mean':>21} " + " ".join(f"{v:20.4f}" for v in result.mean_m_per_km)
     if two:
         tail += f" {result.mean_mri_m_per_km:14.4f}"
+    if result.partial.any():
+        tail += "  (complete segments)"
     click.echo(tail)

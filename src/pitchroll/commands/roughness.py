@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -16,6 +17,11 @@ from pitchroll.commands._common import (
 )
 
 
+def _finite(value: float) -> float | None:
+    """A finite float, or None (JSON holds neither NaN nor Infinity)."""
+    return float(value) if math.isfinite(value) else None
+
+
 @click.command("roughness")
 @click.argument("profile")
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
@@ -25,7 +31,9 @@ from pitchroll.commands._common import (
 @profile_options
 @handle_errors
 def command(profile: str, as_json: bool, plot_path: str | None, units: str | None) -> None:
-    """Roughness summary of PROFILE: IRI [m/km], PSR, ISO 8608 class, G_d(n_0), w, coherence."""
+    """Roughness summary of PROFILE: IRI [m/km], PSR, ISO 8608 class with its fit quality
+    (G_d(n_0), w, fit band; "not classifiable" where the fit does not support a class),
+    left/right coherence."""
     if plot_path is not None and Path(plot_path).suffix.lower() != ".png":
         fail(f"--plot: {plot_path!r} must end in .png")
     road = read_profile_file(profile, units)
@@ -42,7 +50,12 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
         iri_values = [None] * road.n_tracks
         mri = None
     spectrum = rg.psd(road)
-    fit = rg.iso8608_fit(spectrum)
+    iso_note = None
+    fit: rg.ISOFit | None
+    try:
+        fit = rg.iso8608_fit(spectrum)
+    except ProfileError as exc:  # too few bands: no fit at all
+        fit, iso_note = None, str(exc)
     summary: dict[str, Any] = {
         "profile": profile,
         "tracks": list(road.track_names),
@@ -52,21 +65,27 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
         "iri_note": iri_note,
         "psr": [None if v is None else float(rg.psr(v)) for v in iri_values],
         "psr_relation": rg.DEFAULT_PSR_RELATION,
-        "iso8608_class": list(fit.iso_class),
-        "gd_n0_m3": [float(v) for v in fit.gd_n0_m3],
-        "waviness": [float(v) for v in fit.waviness],
-        "fit_band_cycles_per_m": list(fit.band_cycles_per_m),
-        "welch_segment_m": spectrum.segment_m,
-        "coherence": None,
     }
+    if fit is not None:
+        summary.update(fit.as_dict())
+    else:
+        summary.update({"iso8608_class": [None] * road.n_tracks, "gd_n0_m3": None,
+                        "waviness": None, "fit_band_cycles_per_m": None})  # fmt: skip
+    summary["iso8608_note"] = iso_note
+    summary["welch_segment_m"] = spectrum.segment_m
+    summary["coherence"] = None
+    flat = fit is not None and "flat" in fit.quality
     if road.n_tracks == 2:
         coh = rg.coherence(road, segment_m=min(50.0, road.length_m / rg.MIN_COHERENCE_SEGMENTS))
         centres, values = coh.band_average("octave")
-        summary["coherence"] = {
-            "band": "octave",
-            "n_cycles_per_m": [float(c) for c in centres],
-            "coherence": [float(v) for v in values],
-        }
+        if flat:  # a flat track has no spectrum: coherence is 0 / 0 or rounding noise
+            summary["coherence_note"] = "undefined: a track is flat"
+        else:
+            summary["coherence"] = {
+                "band": "octave",
+                "n_cycles_per_m": [float(c) for c in centres],
+                "coherence": [_finite(v) for v in values],
+            }
     if plot_path is not None:
         import matplotlib
 
@@ -75,11 +94,14 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
 
         from pitchroll.plots import plot_psd
 
+        lines = None
+        if fit is not None and not flat:
+            lines = list(zip(fit.gd_n0_m3.tolist(), fit.waviness.tolist(), strict=True))
         ax = plot_psd(
             spectrum.n_cycles_per_m,
             spectrum.gd_m3,
             labels=list(road.track_names),
-            fit=list(zip(fit.gd_n0_m3.tolist(), fit.waviness.tolist(), strict=True)),
+            fit=lines,
             title=Path(profile).name,
         )
         figure = ax.get_figure(root=True)
@@ -97,25 +119,31 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
             if value is None
             else f"IRI {value:.3f} m/km, PSR {summary['psr'][i]:.2f} ({rg.DEFAULT_PSR_RELATION})"
         )
-        click.echo(
-            f"{name}: {ride}, ISO 8608 class {fit.iso_class[i]}, "
-            f"G_d(n_0) {fit.gd_n0_m3[i] * 1e6:.4g}e-6 m^3, w {fit.waviness[i]:.3f}"
-        )
+        iso = "ISO 8608 n/a" if fit is None else fit.describe(i)
+        click.echo(f"{name}: {ride}; {iso}")
     if iri_note is not None:
         click.echo(f"IRI not computed: {iri_note}")
+    if iso_note is not None:
+        click.echo(f"ISO 8608 fit not made: {iso_note}")
     if road.n_tracks == 2 and mri is not None:
         click.echo(f"MRI {mri:.3f} m/km")
-    if road.n_tracks == 2:
+    if summary["coherence"] is not None:
         coh_info = summary["coherence"]
         pairs = zip(coh_info["n_cycles_per_m"], coh_info["coherence"], strict=True)
         click.echo(
             "coherence (octave bands, n [cycles/m]: gamma^2): "
-            + ", ".join(f"{c:.3g}: {v:.2f}" for c, v in pairs)
+            + ", ".join(f"{c:.3g}: {'n/a' if v is None else f'{v:.2f}'}" for c, v in pairs)
         )
-    band = fit.band_cycles_per_m
-    click.echo(
-        f"fit band {band[0]:.3g}-{band[1]:.3g} cycles/m (third-octave), "
-        f"Welch segments {spectrum.segment_m:g} m"
-    )
+    elif road.n_tracks == 2:
+        click.echo(f"coherence {summary['coherence_note']}")
+    if fit is not None:
+        lo, hi = fit.usable_band_cycles_per_m
+        click.echo(
+            f"fit: {fit.n_bands} third-octave bands, usable range {lo:.3g}-{hi:.3g} cycles/m, "
+            f"Welch segments {spectrum.segment_m:g} m; a class needs |w - 2| <= "
+            f"{rg.ISO8608_MAX_WAVINESS_DEVIATION:g}, a band of >= 1 decade holding n_0 = "
+            f"{rg.N0_CYCLES_PER_M:g} cycles/m and scatter <= {rg.ISO8608_MAX_RESIDUAL_DEX:.2f} "
+            "decades (docs/roughness.md)"
+        )
     if plot_path is not None:
         click.echo(f"wrote {plot_path}")

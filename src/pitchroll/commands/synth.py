@@ -39,6 +39,8 @@ def command(
     out: str,
 ) -> None:
     """Generate a random road of an ISO 8608 class (or G_d(n_0), w) and write it to --out."""
+    from pitchroll.errors import OptionError
+    from pitchroll.limits import check_samples
     from pitchroll.profile import MIN_SAMPLES
     from pitchroll.synthetic import COHERENCE_MODELS, DEFAULT_TRACK_WIDTH_M, synthesize
 
@@ -54,6 +56,8 @@ def command(
     dx_m = parse_number(dx, "--dx", positive=True)
     width_m = parse_number(track_width, "--track-width", positive=True)
     assert length_m is not None and dx_m is not None
+    # before anything is allocated (length / dx may even overflow to inf)
+    check_samples(length_m / dx_m + 1, f"--length {length_m:g} m at --dx {dx_m:g} m", OptionError)
     if round(length_m / dx_m) + 1 < MIN_SAMPLES:
         fail(
             f"--length: {length_m:g} m at --dx {dx_m:g} m is too short; allowed: "

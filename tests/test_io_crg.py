@@ -249,8 +249,8 @@ def lrfi(*, road: list[str] | None = None, kd_lines: list[str] | None = None) ->
         (lrfi()[:18], r"line 19: no road data rows"),
         (lrfi()[:14], r"no road data: no '\$\$\$\$' line"),
         (
-            lrfi(road=[*ROAD, "$ROAD_CRG_MODS", "SCALE_Z_GRID = 2.0", "$"]),
-            r"line 11: modifier SCALE_Z_GRID = 2 in \$ROAD_CRG_MODS",
+            lrfi(road=[*ROAD, "$ROAD_CRG_MODS", "SCALE_LENGTH = 0", "$"]),
+            r"line 11: modifier SCALE_LENGTH = 0; it must be > 0",
         ),
         (lrfi(road=[*ROAD, "$ROAD_CRG_FILE", "a.crg", "$"]), r"line 10: \$ROAD_CRG_FILE"),
         (
@@ -267,7 +267,9 @@ def test_malformed(tmp_path: Path, lines: list[str], pattern: str) -> None:
 
 
 def test_harmless_modifiers_and_options_ignored(tmp_path: Path) -> None:
-    road = [*ROAD, "$ROAD_CRG_MODS", "REFLINE_OFFSET_X = 5.0", "SCALE_Z_GRID = 0", "$"]
+    """x/y relocation and the neutral z scale (1, not 0: the C API applies any value
+    present, and 0 flattens; see test_io_crg_capi.py) leave the heights."""
+    road = [*ROAD, "$ROAD_CRG_MODS", "REFLINE_OFFSET_X = 5.0", "SCALE_Z_GRID = 1", "$"]
     road += ["$ROAD_CRG_OPTS", "BORDER_MODE_U = 2", "$"]
     prof = read_crg(write_text(tmp_path / "ok.crg", lrfi(road=road)))
     np.testing.assert_allclose(prof.elevation_m[0], 0.001 * (ROWS + 48), atol=1e-9)

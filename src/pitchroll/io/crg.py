@@ -33,7 +33,9 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from pitchroll.errors import ProfileError
+from pitchroll.errors import PitchrollWarning, ProfileError
+from pitchroll.io import parse_float
+from pitchroll.limits import check_samples
 from pitchroll.profile import DEFAULT_MAX_GAP_SAMPLES, RoadProfile
 
 CrgFormat = Literal["KRBI", "KDBI", "LRFI", "LDFI"]
@@ -50,20 +52,28 @@ FORMATS: dict[str, tuple[bool, int]] = {
 }
 #: Height units accepted on long-section channels, with their factor to metres.
 HEIGHT_UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2}
-#: Modifiers (``$ROAD_CRG_MODS``) that change heights, lengths or NaN handling: refused.
-HEIGHT_MODIFIERS = (
-    "SCALE_Z_GRID",
-    "SCALE_SLOPE",
-    "SCALE_BANKING",
-    "SCALE_LENGTH",
-    "SCALE_WIDTH",
-    "REFLINE_OFFSET_Z",
-    "REFPOINT_Z",
-    "GRID_NAN_MODE",
-    "GRID_NAN_OFFSET",
+#: Modifiers (``$ROAD_CRG_MODS``) the OpenCRG C API knows (``crgLoader.c``), each applied
+#: here as ``crgDataSetModifiersApply`` applies it (see :func:`_apply_modifiers`).
+MODIFIERS = (
+    "SCALE_Z_GRID", "SCALE_SLOPE", "SCALE_BANKING", "SCALE_LENGTH", "SCALE_WIDTH",
+    "SCALE_CURVATURE", "GRID_NAN_MODE", "GRID_NAN_OFFSET",
+    "REFLINE_ROTCENTER_X", "REFLINE_ROTCENTER_Y", "REFLINE_OFFSET_PHI", "REFLINE_OFFSET_X",
+    "REFLINE_OFFSET_Y", "REFLINE_OFFSET_Z",
+    "REFPOINT_U_FRACTION", "REFPOINT_U_OFFSET", "REFPOINT_U", "REFPOINT_V_FRACTION",
+    "REFPOINT_V_OFFSET", "REFPOINT_V", "REFPOINT_X", "REFPOINT_Y", "REFPOINT_Z",
+    "REFPOINT_PHI",
 )
-_NUMBER = re.compile(r"\*\S*|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?")
-_AT_V = re.compile(r"^long section at v\s*=\s*([-+0-9.eE]+)$")
+#: Modifiers whose presence relocates the surface by a reference point (C API
+#: ``crgDataApplyTransformations``): heights shift so that z(u_ref, v_ref) = REFPOINT_Z.
+REFPOINT_MODIFIERS = (
+    "REFPOINT_X", "REFPOINT_Y", "REFPOINT_Z", "REFPOINT_PHI", "REFPOINT_U",
+    "REFPOINT_U_FRACTION", "REFPOINT_V", "REFPOINT_V_FRACTION",
+)
+#: Modifiers relocating by rotation and translation; only REFLINE_OFFSET_Z moves heights.
+REFLINE_MODIFIERS = ("REFLINE_OFFSET_X", "REFLINE_OFFSET_Y", "REFLINE_OFFSET_Z",
+                     "REFLINE_OFFSET_PHI")
+_NUMBER = re.compile(r"\*\S*|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?", re.ASCII)
+_AT_V = re.compile(r"^long section at v\s*=\s*(\S*)$")
 _NTH = re.compile(r"^long section\s+(\d+)$")
 _TOL = 1e-9
 
@@ -90,6 +100,7 @@ class _Header:
     data_offset: int = 0  # byte offset of the road data
     data_line: int = 0  # 1-based line number of the first data line (text formats)
     sections_seen: list[str] = field(default_factory=list)
+    has_mods: bool = False  # a $ROAD_CRG_MODS section (then only its modifiers apply)
 
 
 def _strip_comment(line: str) -> str:
@@ -125,6 +136,7 @@ def _parse_header(p: Path, raw: bytes) -> _Header:
             section = keyword or None  # '$' alone (or '$!...') closes the section
             if section:
                 h.sections_seen.append(section)
+                h.has_mods = h.has_mods or section == "ROAD_CRG_MODS"
                 if section == "ROAD_CRG_FILE":
                     raise ProfileError(
                         f"{here}: $ROAD_CRG_FILE (references to other CRG files) is not "
@@ -144,11 +156,15 @@ def _parse_header(p: Path, raw: bytes) -> _Header:
                     )
                 key, value = (s.strip() for s in text.split("=", 1))
                 try:
-                    number = float(value.replace("D", "E").replace("d", "e"))
+                    number = parse_float(value.replace("D", "E").replace("d", "e"))
                 except ValueError:
                     raise ProfileError(
                         f"{here}: ${section} value of {key} is {value!r}, not a number"
                     ) from None
+                if not np.isfinite(number):
+                    raise ProfileError(
+                        f"{here}: ${section} value of {key} is {value!r}; it must be finite"
+                    )
                 target = h.params if section == "ROAD_CRG" else h.mods
                 target[key.upper()] = (lineno, number)
         elif section == "KD_DEFINITION":
@@ -185,7 +201,15 @@ def _classify_channels(h: _Header) -> list[_Channel]:
         elif ch.name == "reference line banking":
             ch.kind = "banking"
         elif (m := _AT_V.match(ch.name)) is not None:
-            ch.kind, ch.v_m = "section", float(m.group(1))
+            try:
+                ch.kind, ch.v_m = "section", parse_float(m.group(1))
+            except ValueError:
+                ch.kind = "bad"
+            if ch.kind == "bad" or not np.isfinite(float(ch.v_m or 0.0)):
+                raise ProfileError(
+                    f"{p}, line {ch.line}: long section position v = {m.group(1)!r} is not a "
+                    "finite number [m]"
+                )
         elif (m := _NTH.match(ch.name)) is not None:
             ch.kind, ch.index = "section", int(m.group(1))
         if ch.kind == "section":
@@ -200,6 +224,17 @@ def _classify_channels(h: _Header) -> list[_Channel]:
             f"{p}: no 'D:long section ...' channel in $KD_DEFINITION; nothing to cut tracks from"
         )
     numbered = [ch for ch in sections if ch.index is not None]
+    if numbered and sorted(ch.index or 0 for ch in numbered) != list(
+        range(1, len(numbered) + 1)
+    ):
+        raise ProfileError(
+            f"{p}, line {numbered[0].line}: numbered long sections must be 1, 2, ... "
+            f"{len(numbered)}, each once; found {[ch.index for ch in numbered]}"[:200]
+        )
+    if numbered and len(numbered) != len(sections):
+        raise ProfileError(
+            f"{p}: long sections both numbered and 'at v = ...' in one file; use one way"
+        )
     if numbered:
         n = max(ch.index for ch in numbered if ch.index is not None)
         right = h.params.get("LONG_SECTION_V_RIGHT")
@@ -247,6 +282,7 @@ def _binary_rows(
             f"{p}: {h.fmt} binary block cut short or damaged: {len(block)} bytes after the "
             f"header is not a whole number of {RECORD_SIZE}-byte records"
         )
+    check_samples(len(block) / size / n_channels, f"{p}: the {h.fmt} road data", ProfileError)
     values = np.frombuffer(block, dtype=f">f{size}").astype(float)
     per_record = RECORD_SIZE // size
     if n_rows is None:
@@ -277,7 +313,10 @@ def _text_rows(h: _Header, raw: bytes, n_channels: int) -> tuple[NDArray[np.floa
     p = h.path
     text = raw[h.data_offset :].decode("latin-1")
     per_record = RECORD_SIZE // FORMATS[h.fmt][1]
-    rows: list[list[float]] = []
+    from array import array
+
+    values: array[float] = array("d")  # 8 bytes a value
+    n_rows = 0
     current: list[float] = []
     lineno = h.data_line - 1
     for line in text.split("\n"):
@@ -289,19 +328,23 @@ def _text_rows(h: _Header, raw: bytes, n_channels: int) -> tuple[NDArray[np.floa
         if _NUMBER.sub("", line).strip():
             raise ProfileError(f"{p}, line {lineno}: not a row of numbers: {line.strip()[:60]!r}")
         for t in tokens:
-            current.append(np.nan if t.startswith("*") else float(t.replace("D", "E")))
+            # the FORTRAN exponent letter d/D (1.0d-2) as the C API's atof-based reader has it
+            current.append(np.nan if t.startswith("*") else
+                           float(t.replace("D", "E").replace("d", "e")))
         if len(current) > n_channels:
             raise ProfileError(
-                f"{p}, line {lineno}: row {len(rows) + 1} has {len(current)} values; "
+                f"{p}, line {lineno}: row {n_rows + 1} has {len(current)} values; "
                 f"$KD_DEFINITION defines {n_channels} channels"
             )
         if len(current) == n_channels:
-            rows.append(current)
+            values.extend(current)
+            n_rows += 1
             current = []
+            check_samples(n_rows, f"{p}: the road data", ProfileError)
         elif len(tokens) < per_record:
             # a row continues on the next record only when this record is full
             raise ProfileError(
-                f"{p}, line {lineno}: row {len(rows) + 1} has {len(current)} values; "
+                f"{p}, line {lineno}: row {n_rows + 1} has {len(current)} values; "
                 f"$KD_DEFINITION defines {n_channels} channels"
             )
     if current:
@@ -309,9 +352,9 @@ def _text_rows(h: _Header, raw: bytes, n_channels: int) -> tuple[NDArray[np.floa
             f"{p}, line {lineno}: last row has {len(current)} values; $KD_DEFINITION defines "
             f"{n_channels} channels"
         )
-    if not rows:
+    if not n_rows:
         raise ProfileError(f"{p}, line {h.data_line}: no road data rows after the header")
-    return np.asarray(rows, dtype=float), lineno
+    return np.frombuffer(values, dtype=float).reshape(n_rows, n_channels).copy(), lineno
 
 
 def _nan_runs(z: NDArray[np.float64]) -> list[tuple[int, int]]:
@@ -327,6 +370,15 @@ def read_crg(
     max_gap_samples: int = DEFAULT_MAX_GAP_SAMPLES,
 ) -> RoadProfile:
     """Read an OpenCRG file and cut two wheel tracks from its surface.
+
+    The heights are those the OpenCRG C API evaluates (``crgEvaluv2z``) after
+    ``crgDataSetModifiersApply``, on the grid's stations: grid height + reference-line height
+    (slope integrated, see :func:`_reference_line_z`) + banking * v, with the modifiers of the
+    file's ``$ROAD_CRG_MODS`` section applied (:func:`_apply_modifiers`). A file without that
+    section keeps its stored heights: the C API's *default* modifiers (reference point at
+    the start, z = 0; NaN at the borders filled laterally) are not applied, which only shifts
+    the surface by a constant (no effect on forces, IRI or PSDs) and leaves unmeasured
+    border cells missing (refused where a track crosses them).
 
     Parameters
     ----------
@@ -344,22 +396,24 @@ def read_crg(
     RoadProfile
         Tracks ``("left", "right")`` [m] along the reference-line coordinate u [m].
     """
-    p = Path(path)
-    from pitchroll.io import read_bytes
+    import codecs
 
+    from pitchroll.io import check_path, check_text_head, read_bytes, read_head
+
+    p = Path(path)
+    check_path(p)
+    first = read_head(p, 4096)
+    # the first line must be text: UTF-16 is named, binary junk refused before reading it all
+    check_text_head(p, first.split(b"\n", 1)[0], "an OpenCRG file")
     raw = read_bytes(p)
+    if raw.startswith(codecs.BOM_UTF8):
+        raw = raw[len(codecs.BOM_UTF8):]
     h = _parse_header(p, raw)
     if "ROAD_CRG" not in h.sections_seen:
         raise ProfileError(f"{p}: no $ROAD_CRG section (road parameters) before the road data")
     if not h.channels:
         raise ProfileError(f"{p}: no $KD_DEFINITION channels ('D:' lines) before the road data")
-    for key, (line, value) in h.mods.items():
-        if key in HEIGHT_MODIFIERS and value != 0:
-            raise ProfileError(
-                f"{p}, line {line}: modifier {key} = {value:g} in $ROAD_CRG_MODS changes the "
-                "surface and is not applied by this reader; apply it with the OpenCRG tools "
-                "and save the result first"
-            )
+    mods = _check_modifiers(h)
     sections = _classify_channels(h)
 
     start_u = h.params.get("REFERENCE_LINE_START_U", (0, np.nan))[1]
@@ -367,11 +421,13 @@ def read_crg(
     u_start_from_u_line = None
     if h.u_line is not None and len(h.u_line[1]) >= 4:
         try:
-            u_start_from_u_line = float(h.u_line[1][2])
-            inc_u_line = float(h.u_line[1][3])
+            u_start_from_u_line = parse_float(h.u_line[1][2])
+            inc_u_line = parse_float(h.u_line[1][3])
+            if not (np.isfinite(u_start_from_u_line) and np.isfinite(inc_u_line)):
+                raise ValueError("not finite")
         except ValueError:
             raise ProfileError(
-                f"{p}, line {h.u_line[0]}: 'U:' line start and increment must be numbers"
+                f"{p}, line {h.u_line[0]}: 'U:' line start and increment must be finite numbers"
             ) from None
         if inc_entry is None:
             inc_entry = (h.u_line[0], inc_u_line)
@@ -390,12 +446,18 @@ def read_crg(
     end_entry = h.params.get("REFERENCE_LINE_END_U")
     if end_entry is not None:
         span = (end_entry[1] - start_u) / inc
+        if not np.isfinite(span):
+            raise ProfileError(
+                f"{p}, line {end_entry[0]}: REFERENCE_LINE_END_U = {end_entry[1]:g} m is too "
+                f"far from START_U = {start_u:g} m"
+            )
         n_rows = int(round(span)) + 1
         if abs(span - round(span)) > 1e-6 * max(1.0, abs(span)) or n_rows < 1:
             raise ProfileError(
                 f"{p}, line {end_entry[0]}: REFERENCE_LINE_END_U = {end_entry[1]:g} m is not a "
                 f"whole number of increments ({inc:g} m) from START_U = {start_u:g} m"
             )
+        check_samples(n_rows, f"{p}: REFERENCE_LINE_START_U to END_U", ProfileError)
 
     binary, _ = FORMATS[h.fmt]
     n_channels = len(h.channels)
@@ -408,8 +470,10 @@ def read_crg(
                 f"{p}, line {last_line}: {data.shape[0]} data rows, but REFERENCE_LINE_START_U "
                 f"to END_U by REFERENCE_LINE_INCREMENT gives {n_rows}"
             )
+    del raw
     n = data.shape[0]
-    u = start_u + inc * np.arange(n, dtype=float)
+    if n < 2:
+        raise ProfileError(f"{p}: {n} road data row; the C API needs at least 2")
 
     # the long sections, sorted by v (right to left), in metres
     order = sorted(sections, key=lambda ch: float(ch.v_m or 0.0))
@@ -418,18 +482,29 @@ def read_crg(
         raise ProfileError(f"{p}: two long sections share the same lateral position v")
     columns = [h.channels.index(ch) for ch in order]
     grid = data[:, columns] * np.array([HEIGHT_UNITS[ch.unit.lower()] for ch in order])
+    slope = _channel(h, data, "slope")
+    bank = _channel(h, data, "banking")
+    del data
 
-    base = np.full(n, h.params.get("REFERENCE_LINE_START_Z", (0, 0.0))[1])
-    banking = np.zeros(n)
-    for ch in h.channels:
-        col = data[:, h.channels.index(ch)]
-        if ch.kind == "slope":
-            slope = np.nan_to_num(col)
-            base = base + np.concatenate([[0.0], np.cumsum(0.5 * (slope[1:] + slope[:-1]) * inc)])
-        elif ch.kind == "banking":
-            banking = np.nan_to_num(col)
+    surface = _Surface(
+        grid=grid,
+        v=v,
+        u0=float(start_u),
+        inc=float(inc),
+        slope=slope,
+        bank=bank,
+        start_s=h.params.get("REFERENCE_LINE_START_S", (0, 0.0))[1],
+        start_b=h.params.get("REFERENCE_LINE_START_B", (0, 0.0))[1],
+        end_b=h.params.get("REFERENCE_LINE_END_B", (0, 0.0))[1],
+        start_z=h.params.get("REFERENCE_LINE_START_Z", (0, 0.0))[1],
+        end_z=h.params.get("REFERENCE_LINE_END_Z", (0, np.nan))[1],
+    )
+    applied = _apply_modifiers(p, surface, mods)
+    base = _reference_line_z(surface)
+    u = surface.u0 + surface.inc * np.arange(n, dtype=float)
 
     tracks = []
+    v = surface.v
     for label, offset in zip(("left", "right"), offsets_m, strict=True):
         offset = float(offset)
         if not (np.isfinite(offset) and v[0] - _TOL <= offset <= v[-1] + _TOL):
@@ -438,19 +513,9 @@ def read_crg(
                 f"(long sections span v = {v[0]:+.3f} to {v[-1]:+.3f} m); choose offsets_m "
                 "inside it"
             )
-        j = int(np.clip(np.searchsorted(v, offset, side="right") - 1, 0, max(v.size - 2, 0)))
-        if v.size == 1:
-            z = grid[:, 0].copy()
-        else:
-            w = (offset - v[j]) / (v[j + 1] - v[j])
-            if abs(w) < _TOL:
-                z = grid[:, j].copy()
-            elif abs(w - 1) < _TOL:
-                z = grid[:, j + 1].copy()
-            else:
-                # exact where both neighbours agree (e.g. copied long sections)
-                z = grid[:, j] + w * (grid[:, j + 1] - grid[:, j])
-        z = z + base + banking * offset
+        z = _cut(surface.grid, v, offset) + base + surface.dz
+        if surface.has_bank:
+            z = z + _banking(surface) * offset
         for a, b in _nan_runs(z):
             if b - a > max_gap_samples or a == 0 or b == n:
                 where = "start" if a == 0 else "end" if b == n else "middle"
@@ -468,6 +533,7 @@ def read_crg(
         "offsets_m": (float(offsets_m[0]), float(offsets_m[1])),
         "long_sections_v_m": tuple(float(x) for x in v),
         "skipped_channels": tuple(ch.name for ch in h.channels if ch.kind in ("phi", "other")),
+        "modifiers_applied": tuple(applied),
     }
     profile = RoadProfile.from_samples(
         u,
@@ -477,7 +543,250 @@ def read_crg(
         max_gap_samples=max_gap_samples,
         metadata=metadata,
     )
-    return replace(profile, dx_m=inc, x0_m=float(start_u))
+    history = profile.history + tuple(f"OpenCRG modifier {m}" for m in applied)
+    return replace(profile, dx_m=surface.inc, x0_m=surface.u0, history=history)
+
+
+def _channel(h: _Header, data: NDArray[np.float64], kind: str) -> NDArray[np.float64] | None:
+    """The reference-line slope or banking channel [m/m], or None; NaN refused (the C API
+    would carry it into every later height)."""
+    for index, ch in enumerate(h.channels):
+        if ch.kind == kind:
+            values = data[:, index].copy()
+            bad = np.flatnonzero(np.isnan(values))
+            # the slope of row 0 is never used (it belongs to the step before the first row)
+            if kind == "slope":
+                bad = bad[bad > 0]
+            if bad.size:
+                raise ProfileError(
+                    f"{h.path}, line {ch.line}: 'reference line {kind}' is missing (NaN) in "
+                    f"{bad.size} row(s), first row {bad[0] + 1}; every row needs a value"
+                )
+            return values
+    return None
+
+
+@dataclass
+class _Surface:
+    """The surface as the C API holds it between loading and evaluation."""
+
+    grid: NDArray[np.float64]  # (n_rows, n_sections) [m], sections sorted by v
+    v: NDArray[np.float64]  # lateral positions of the sections [m]
+    u0: float  # first station [m]
+    inc: float  # station step [m]
+    slope: NDArray[np.float64] | None  # slope channel [m/m]
+    bank: NDArray[np.float64] | None  # banking channel [m/m]
+    start_s: float  # REFERENCE_LINE_START_S: constant slope without a channel [m/m]
+    start_b: float  # REFERENCE_LINE_START_B: constant banking without a channel [m/m]
+    end_b: float
+    start_z: float  # REFERENCE_LINE_START_Z [m]
+    end_z: float  # REFERENCE_LINE_END_Z [m] (NaN: not given)
+    dz: float = 0.0  # constant shift from the relocation modifiers [m]
+
+    @property
+    def has_bank(self) -> bool:
+        """Banking is applied when a channel or a non-zero header value exists
+        (``util.hasBank`` in the C API)."""
+        return self.bank is not None or self.start_b != 0.0 or self.end_b != 0.0
+
+
+def _reference_line_z(s: _Surface) -> NDArray[np.float64]:
+    """Height of the reference line at each row [m], as ``calcRefLineZ`` of the C API.
+
+    OpenCRG's convention: slope value i belongs to the step from row i-1 to row i, so
+    ``z_0 = REFERENCE_LINE_START_Z`` and ``z_i = z_0 + du * sum_{k=1..i} s_k`` (forward
+    sums; the trapezoid rule would give the mean of neighbouring heights instead).
+    Without a slope channel the header slope ``REFERENCE_LINE_START_S`` is constant. When
+    ``REFERENCE_LINE_END_Z`` is given the C API integrates backward from it and blends the
+    forward integration into that with the weight ``i / (n - 1)``; that is done here too.
+    No slope at all (no channel, START_S = 0): the reference line adds nothing, not even
+    START_Z (``channelRefZ`` stays invalid in the C API).
+    """
+    n = s.grid.shape[0]
+    if s.slope is None and s.start_s == 0.0:
+        return np.zeros(n)
+    steps = (s.slope if s.slope is not None else np.full(n, s.start_s)) * s.inc
+    forward = s.start_z + np.concatenate([[0.0], np.cumsum(steps[1:])])
+    if np.isnan(s.end_z):
+        return forward
+    backward = s.end_z - np.concatenate([np.cumsum(steps[:0:-1])[::-1], [0.0]])
+    z = backward.copy()
+    z[0] = s.start_z
+    for i in range(n - 2):  # sequential: each row blends the blended row before it
+        fraction = i / (n - 1)
+        z[i + 1] = (1.0 - fraction) * (z[i] + steps[i + 1]) + fraction * backward[i + 1]
+    return z
+
+
+def _banking(s: _Surface) -> NDArray[np.float64]:
+    """Banking at each row [m/m]: the channel, else the constant START_B (C API)."""
+    if s.bank is not None:
+        return s.bank
+    return np.full(s.grid.shape[0], s.start_b)
+
+
+def _cut(grid: NDArray[np.float64], v: NDArray[np.float64], offset: float) -> NDArray[np.float64]:
+    """Heights along v = `offset` [m] by linear interpolation between neighbouring sections."""
+    if v.size == 1:
+        return grid[:, 0].copy()
+    j = int(np.clip(np.searchsorted(v, offset, side="right") - 1, 0, v.size - 2))
+    w = (offset - v[j]) / (v[j + 1] - v[j])
+    if abs(w) < _TOL:
+        return grid[:, j].copy()
+    if abs(w - 1) < _TOL:
+        return grid[:, j + 1].copy()
+    # exact where both neighbours agree (e.g. copied long sections)
+    return grid[:, j] + w * (grid[:, j + 1] - grid[:, j])
+
+
+def _check_modifiers(h: _Header) -> dict[str, tuple[int, float]]:
+    """The modifiers of a ``$ROAD_CRG_MODS`` section (none without one), unknown ones
+    warned about (the C API ignores them too)."""
+    import warnings
+
+    for key, (line, _value) in h.mods.items():
+        if key not in MODIFIERS:
+            warnings.warn(
+                f"{h.path}, line {line}: unknown modifier {key} in $ROAD_CRG_MODS ignored "
+                "(as the OpenCRG C API does)",
+                PitchrollWarning,
+                stacklevel=3,
+            )
+    return {k: v for k, v in h.mods.items() if k in MODIFIERS}
+
+
+def _apply_modifiers(p: Path, s: _Surface, mods: dict[str, tuple[int, float]]) -> list[str]:
+    """Apply the file's modifiers to the surface in place, in the order of the C API's
+    ``crgDataSetModifiersApply``; return what was applied (for the history).
+
+    A modifier present is applied with its value, whatever it is (a scale of 0 flattens);
+    the neutral values are 1 for the scales and 0 for offsets. Scales act on values, not on
+    NaN. SCALE_LENGTH and SCALE_WIDTH must be > 0 (the format's rule). GRID_NAN_MODE 0
+    keeps NaN, 1 sets them to GRID_NAN_OFFSET, 2 copies the nearest measured value across
+    the road (towards smaller v first, as ``crgLoaderHandleNaNs``); mode 2 with a non-zero
+    GRID_NAN_OFFSET is refused (the C API adds the offset to a single cell). Heading and
+    x/y modifiers (SCALE_CURVATURE, REFLINE_OFFSET_X/Y/PHI, REFLINE_ROTCENTER_X/Y,
+    REFPOINT_X/Y/PHI) do not change heights along u. Relocation: if any REFPOINT_*
+    modifier is present, every height shifts so that the surface at the reference point
+    (u_ref, v_ref) equals REFPOINT_Z (default 0); otherwise REFLINE_OFFSET_Z adds itself.
+    """
+    applied: list[str] = []
+
+    def value(key: str, default: float = np.nan) -> float:
+        return mods[key][1] if key in mods else default
+
+    def here(key: str) -> str:
+        return f"{p}, line {mods[key][0]}: modifier {key} = {mods[key][1]:g}"
+
+    if "SCALE_Z_GRID" in mods:
+        s.grid *= value("SCALE_Z_GRID")
+        applied.append(f"SCALE_Z_GRID = {value('SCALE_Z_GRID'):g}")
+    if "SCALE_SLOPE" in mods:
+        f = value("SCALE_SLOPE")
+        if s.slope is not None:
+            s.slope = s.slope * f
+        s.start_s *= f
+        s.end_z = np.nan  # "z end value of header is no longer valid"
+        applied.append(f"SCALE_SLOPE = {f:g}")
+    if "SCALE_BANKING" in mods:
+        f = value("SCALE_BANKING")
+        if s.bank is not None:
+            s.bank = s.bank * f
+        s.start_b *= f
+        s.end_b *= f
+        applied.append(f"SCALE_BANKING = {f:g}")
+    for key in ("SCALE_LENGTH", "SCALE_WIDTH"):
+        if key in mods and not value(key) > 0:
+            raise ProfileError(f"{here(key)}; it must be > 0 (a factor on lengths)")
+    if "SCALE_LENGTH" in mods:
+        s.inc *= value("SCALE_LENGTH")  # u0 stays; the reference line is integrated anew
+        s.end_z = np.nan
+        applied.append(f"SCALE_LENGTH = {value('SCALE_LENGTH'):g}")
+    if "SCALE_WIDTH" in mods:
+        s.v = s.v * value("SCALE_WIDTH")
+        applied.append(f"SCALE_WIDTH = {value('SCALE_WIDTH'):g}")
+    if "GRID_NAN_MODE" in mods:
+        mode, offset = value("GRID_NAN_MODE"), value("GRID_NAN_OFFSET", 0.0)
+        if mode not in (0, 1, 2):
+            raise ProfileError(f"{here('GRID_NAN_MODE')}; allowed: 0 (keep), 1 (set), 2 (copy)")
+        if mode == 2 and offset != 0:
+            raise ProfileError(
+                f"{here('GRID_NAN_OFFSET')} with GRID_NAN_MODE = 2: the C API adds it to one "
+                "cell only; not applied by this reader (set it to 0 or use mode 1)"
+            )
+        missing = np.isnan(s.grid)
+        if mode == 1:
+            s.grid[missing] = offset
+        elif mode == 2 and missing.any():
+            s.grid = _fill_across(s.grid)
+        applied.append(f"GRID_NAN_MODE = {mode:g}" + (f", offset {offset:g}" if mode == 1 else ""))
+    if any(k in mods for k in REFPOINT_MODIFIERS):
+        u_last = s.u0 + s.inc * (s.grid.shape[0] - 1)
+        u_ref = value("REFPOINT_U", s.u0)
+        if "REFPOINT_U_FRACTION" in mods:
+            u_ref = (s.u0 + value("REFPOINT_U_FRACTION") * (u_last - s.u0)
+                     + value("REFPOINT_U_OFFSET", 0.0))
+        v_ref = value("REFPOINT_V", 0.0)
+        if "REFPOINT_V_FRACTION" in mods:
+            v_ref = (s.v[0] + value("REFPOINT_V_FRACTION") * (s.v[-1] - s.v[0])
+                     + value("REFPOINT_V_OFFSET", 0.0))
+        z_ref = _evaluate(p, s, u_ref, v_ref, u_last)
+        s.dz = value("REFPOINT_Z", 0.0) - z_ref
+        applied.append(f"reference point (u, v) = ({u_ref:g}, {v_ref:g}) m moved to "
+                       f"z = {value('REFPOINT_Z', 0.0):g} m (heights {s.dz:+.6g} m)")
+    elif any(k in mods for k in REFLINE_MODIFIERS):
+        s.dz = value("REFLINE_OFFSET_Z", 0.0)
+        applied.append(f"REFLINE_OFFSET_Z = {s.dz:g}")
+    return applied
+
+
+def _fill_across(grid: NDArray[np.float64]) -> NDArray[np.float64]:
+    """GRID_NAN_MODE 2: each NaN takes the nearest measured value at smaller v in its cross
+    section, else the nearest at larger v (both passes of ``crgLoaderHandleNaNs``)."""
+    n_rows, n_v = grid.shape
+    idx = np.where(~np.isnan(grid), np.arange(n_v)[None, :], -1)
+    np.maximum.accumulate(idx, axis=1, out=idx)  # last measured index at or below
+    rev = np.where(~np.isnan(grid), np.arange(n_v)[None, :], n_v)
+    rev = np.minimum.accumulate(rev[:, ::-1], axis=1)[:, ::-1]  # first measured at or above
+    pick = np.where(idx >= 0, idx, rev)
+    out = grid.copy()
+    rows = np.arange(n_rows)[:, None]
+    ok = pick < n_v
+    out[np.broadcast_to(rows, pick.shape)[ok], np.nonzero(ok)[1]] = grid[
+        np.broadcast_to(rows, pick.shape)[ok], pick[ok]
+    ]
+    return out
+
+
+def _evaluate(p: Path, s: _Surface, u: float, v: float, u_last: float) -> float:
+    """The surface height at (u, v) [m] as ``crgDataEvaluv2z`` inside the grid: bilinear in
+    the grid, linear in the reference line and banking. Outside the grid, or on missing
+    cells, the C API's border options would decide: refused."""
+    if not (np.isfinite(u) and np.isfinite(v)) or not (
+        s.u0 - _TOL <= u <= u_last + _TOL and s.v[0] - _TOL <= v <= s.v[-1] + _TOL
+    ):
+        raise ProfileError(
+            f"{p}: the modifiers' reference point (u, v) = ({u:g}, {v:g}) m lies outside the "
+            f"surface (u {s.u0:g}-{u_last:g} m, v {s.v[0]:g}-{s.v[-1]:g} m); not applied by "
+            "this reader"
+        )
+    frac = min(max((u - s.u0) / s.inc, 0.0), s.grid.shape[0] - 1.0)
+    i = min(int(frac), s.grid.shape[0] - 2)
+    fu = frac - i
+    rows = s.grid[i : i + 2]
+    line = _cut(rows, s.v, v)
+    z = float(line[0] + fu * (line[1] - line[0]))
+    base = _reference_line_z(s)
+    z += float(base[i] + fu * (base[i + 1] - base[i]))
+    if s.has_bank:
+        bank = _banking(s)
+        z += float(bank[i] + fu * (bank[i + 1] - bank[i])) * v
+    if not np.isfinite(z):
+        raise ProfileError(
+            f"{p}: the surface is missing (NaN) at the modifiers' reference point (u, v) = "
+            f"({u:g}, {v:g}) m; the relocation cannot be applied"
+        )
+    return z
 
 
 def register_format() -> None:

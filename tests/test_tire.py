@@ -181,3 +181,30 @@ def test_linear_lift_off_is_checked_and_said(tmp_path: Path) -> None:
     quiet = analyze(smooth, TRUCK, "axle", 80 / 3.6, histories=False)
     assert quiet.lift_off_fraction is not None and np.all(quiet.lift_off_fraction == 0)
     assert quiet.warnings == ()
+
+
+@pytest.mark.parametrize("boundary", ["closed", "lead-in"])
+def test_sweep_checks_lift_off_like_analyze(boundary: str) -> None:
+    """Every sweep point's lift-off share equals the single analysis's (the beta fast path
+    and the general path alike), and the sweep warns once."""
+    from pitchroll.io import read_profile
+    from pitchroll.sweep import run_sweep
+
+    crg = Path(__file__).parents[1] / "src" / "pitchroll" / "data" / "belgian_block.crg"
+    road = read_profile(crg)
+    speed = 80 / 3.6
+    betas = [0.02, 0.1]
+    for grid in ({"beta": betas}, {"sprung_mass": [6000.0, 9000.0]}):
+        with pytest.warns(PitchrollWarning, match="sweep points") as record:
+            res = run_sweep([road], TRUCK, "axle", [speed], grid, boundary=boundary,
+                            lead_in_m=1.0 if boundary == "lead-in" else None)
+        assert sum("sweep points" in str(w.message) for w in record) == 1
+        assert res.lift_off_fraction is not None
+        name, values = next(iter(grid.items()))
+        for i, value in enumerate(values):
+            one = analyze(road, TRUCK.with_values(**{name: value}), "axle", speed,
+                          boundary=boundary, lead_in_m=1.0 if boundary == "lead-in" else None)
+            assert one.lift_off_fraction is not None
+            np.testing.assert_allclose(res.lift_off_fraction[0, 0, i], one.lift_off_fraction,
+                                       atol=1e-12)
+        assert res.to_dataset()["lift_off_fraction"].attrs["units"] == "-"

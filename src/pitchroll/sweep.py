@@ -96,6 +96,13 @@ class SweepResult:
         std of dynamic force [N], std of dF/dt [N/s], static load [N].
     lead_in_m : ndarray, shape without the contact axis
         Lead-in excluded from each point's statistics [m].
+    lift_off_fraction : ndarray or None
+        Share of each point's window in which the linear total tire force (static +
+        dynamic) is <= 0 [-]: the wheel would leave the road (None: not checked).
+    footprint_m : tuple of float
+        The base vehicle's tire footprint per contact [m] (:mod:`pitchroll.tire`).
+    warnings : tuple of str
+        The one-line warnings raised by the sweep (band-limited profiles, lift-off).
     """
 
     model: str
@@ -108,6 +115,9 @@ class SweepResult:
     rate_std_N_per_s: NDArray[np.float64]
     static_load_N: NDArray[np.float64]
     lead_in_m: NDArray[np.float64]
+    lift_off_fraction: NDArray[np.float64] | None = None
+    footprint_m: tuple[float, ...] = ()
+    warnings: tuple[str, ...] = ()
 
     @property
     def dlc(self) -> NDArray[np.float64]:
@@ -143,6 +153,11 @@ class SweepResult:
                                 {"units": "N", "long_name": "static load (lever rule)"}),
                 "lead_in": (dims[:-1], self.lead_in_m,
                             {"units": "m", "long_name": "lead-in excluded from statistics"}),
+                **({} if self.lift_off_fraction is None else {
+                    "lift_off_fraction": (dims, self.lift_off_fraction, {
+                        "units": "-",
+                        "long_name": "share of the window with linear total tire force <= 0",
+                    })}),
             },
             coords=coords,
             attrs={
@@ -150,6 +165,7 @@ class SweepResult:
                 "boundary": self.boundary,
                 "vehicle": self.vehicle.to_toml(),
                 "swept": ",".join(self.swept),
+                "footprint_m": list(self.footprint_m),
                 "software": "pitchroll",
             },
         )
@@ -175,6 +191,8 @@ class SweepResult:
             point["dlc"] = self.dlc[index].tolist()
             point["rdf_std"] = self.rate_std_N_per_s[index].tolist()
             point["lead_in_m"] = float(self.lead_in_m[index])
+            if self.lift_off_fraction is not None:
+                point["lift_off_fraction"] = self.lift_off_fraction[index].tolist()
             out.append(point)
         return out
 
@@ -194,6 +212,7 @@ def run_sweep(
     boundary: str = bnd.DEFAULT_BOUNDARY,
     lead_in_m: float | None = None,
     progress: bool = False,
+    check_lift_off: bool = True,
 ) -> SweepResult:
     """DLC and std(dF/dt) over a grid of parameters, for one or many profiles.
 
@@ -214,6 +233,9 @@ def run_sweep(
         Fixed lead-in for every point [m]; default: each point's own.
     progress : bool
         Show a tqdm progress bar (after one second).
+    check_lift_off : bool
+        Check every point's linear answer for lift-off (total tire force <= 0 in the
+        window; one inverse transform per point and contact) and warn once, in one line.
 
     Returns
     -------
@@ -270,7 +292,10 @@ def run_sweep(
     out_f = np.empty((len(profiles), len(speeds), len(spacings), n_sets, n_contacts))
     out_r = np.empty_like(out_f)
     out_lead = np.zeros(out_f.shape[:-1])
+    out_lift = np.zeros_like(out_f)
     params = ModelParameters.from_vehicles(vehicles)
+    static_sets = np.array([v.static_loads(model) for v in vehicles])  # type: ignore[arg-type]
+    notes: list[str] = []
 
     bar = _progress_bar(out_lead.size, progress)
     try:
@@ -288,6 +313,7 @@ def run_sweep(
                 if pad not in roads:
                     roads[pad] = road_spectrum(st, pad)
                 road = roads[pad]
+                _check_band(notes, st, vehicles, model, speed)
                 n_freq = road.kappa_rad_per_m.size
                 block = max(1, BLOCK_ELEMENTS // (n_freq * n_contacts))
                 for isp, spacing in enumerate(spacings):
@@ -312,6 +338,14 @@ def run_sweep(
                                 out_lead[ip, iv, isp, idx] = leads
                             out_f[ip, iv, isp, idx] = f_std.T
                             out_r[ip, iv, isp, idx] = r_std.T
+                            if check_lift_off:
+                                _, firsts = _lead_ins(
+                                    profile, vehicles[idx], model, speed, spacing, boundary,
+                                    lead_in_m,
+                                )
+                                out_lift[ip, iv, isp, idx] = _lift_off_beta(
+                                    road, coeffs, betas, firsts, static_sets[idx]
+                                ).T
                             bar.update(n_beta)
                         continue
                     for lo in range(0, n_sets, block):
@@ -324,16 +358,30 @@ def run_sweep(
                         out_f[ip, iv, isp, idx] = f_std.T
                         out_r[ip, iv, isp, idx] = r_std.T
                         out_lead[ip, iv, isp, idx] = leads
+                        if check_lift_off:
+                            out_lift[ip, iv, isp, idx] = _lift_off(
+                                road, forces, firsts, static_sets[idx]
+                            ).T
                         bar.update(idx.stop - idx.start)
     finally:
         bar.close()
 
-    static = np.array([v.static_loads(model) for v in vehicles])  # type: ignore[arg-type]  # (n_sets, n_contacts)
+    static = static_sets  # (n_sets, n_contacts)
+    if check_lift_off and np.any(out_lift > 0):
+        from pitchroll.warn import emit
+
+        count = int(np.count_nonzero(np.any(out_lift > 0, axis=-1)))
+        notes.append(emit(
+            f"the wheels leave the road at {count} of {out_lift[..., 0].size} sweep points "
+            f"(up to {out_lift.max():.2%} of the time): the linear model pulls on the road "
+            "there (lift_off_fraction in the results); use --solver nonlinear",
+            stacklevel=2,
+        ))
     internal = ["profile", "speed", "spacing_m", *order, "contact"]
     shape = [len(profiles), len(speeds), len(spacings), *[len(grid[n]) for n in order],
              n_contacts]
     static_full = np.broadcast_to(static.reshape(shape[3:]), shape)
-    arrays = [out_f.reshape(shape), out_r.reshape(shape), static_full]
+    arrays = [out_f.reshape(shape), out_r.reshape(shape), static_full, out_lift.reshape(shape)]
     lead = out_lead.reshape(shape[:-1])
     if model != "bicycle":
         internal.remove("spacing_m")
@@ -354,6 +402,9 @@ def run_sweep(
         rate_std_N_per_s=arrays[1],
         static_load_N=arrays[2],
         lead_in_m=lead,
+        lift_off_fraction=arrays[3] if check_lift_off else None,
+        footprint_m=tuple(vehicle.tire_footprint[:n_contacts]),
+        warnings=tuple(notes),
     )
 
 
@@ -523,6 +574,70 @@ def _stats(
         f_std[:, i] = f_hist[:, i, first:].std(axis=-1)
         r_std[:, i] = r_hist[:, i, first:].std(axis=-1)
     return f_std, r_std
+
+
+def _check_band(notes: list[str], st: Any, vehicles: Sequence[Vehicle], model: str,
+                speed: float) -> None:
+    """Warn once per profile and speed when the profile is too coarse for the speed
+    (:func:`pitchroll.bandwidth.is_band_limited`, with the highest wheel hop of the grid)."""
+    from pitchroll import bandwidth as bw
+    from pitchroll.model import wheel_hop_hz
+    from pitchroll.warn import emit
+
+    hops = {wheel_hop_hz(v, model) for v in vehicles[:1000]}
+    hop = max(hops)
+    shortest = min(min(v.tire_footprint) for v in vehicles)
+    band = speed / (2.0 * st.dx_m)
+    if bw.is_band_limited(band, hop, st.dx_m, shortest):
+        notes.append(emit(bw.message(st.source, st.dx_m, speed, band, hop), stacklevel=4))
+
+
+def _window_min_share(
+    road: Any, forces: NDArray[np.complex128], firsts: NDArray[np.int64],
+    static: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Share of each set's window with total force <= 0, shape (n_contacts, n_sets).
+
+    The histories for this check are transformed in single precision (4x faster than
+    double): a sample is misjudged only if its total force lies within about 1e-7 of the
+    largest dynamic force from zero."""
+    from scipy.fft import irfft
+
+    hist = irfft(forces.astype(np.complex64), n=road.n_fft, axis=-1, workers=-1)
+    hist = hist[..., : road.n_data]
+    out = np.empty(forces.shape[:-1])
+    for i, first in enumerate(firsts):
+        total = hist[:, i, first:] + static[i][:, None].astype(np.float32)
+        out[:, i] = np.mean(total <= 0.0, axis=-1)
+    return out
+
+
+def _lift_off(
+    road: Any, forces: NDArray[np.complex128], firsts: NDArray[np.int64],
+    static: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Lift-off share of a block of sets, shape (n_contacts, n_sets)."""
+    forces = np.broadcast_to(forces, (forces.shape[0], len(firsts), forces.shape[-1]))
+    return _window_min_share(road, forces, firsts, static)
+
+
+def _lift_off_beta(
+    road: Any, coeffs: tuple[NDArray[np.complex128], ...], betas: NDArray[np.float64],
+    firsts: NDArray[np.int64], static: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Lift-off share for many betas from the rational form, shape (n_contacts, n_beta)
+    (in single precision, as :func:`_window_min_share`)."""
+    e10, e11, e20, e21, d0, d1 = (c.astype(np.complex64) for c in coeffs)
+    out = np.empty((2, betas.size))
+    step = max(1, BLOCK_ELEMENTS // (2 * d0.size))
+    for lo in range(0, betas.size, step):
+        b = betas[lo : lo + step, None].astype(np.float32)
+        inv = 1.0 / (d0 - b * d1)
+        forces = np.stack([(e10 - b * e11) * inv, (e20 - b * e21) * inv])
+        out[:, lo : lo + step] = _window_min_share(
+            road, forces, firsts[lo : lo + step], static[lo : lo + step]
+        )
+    return out
 
 
 def range_values(text: str, option: str) -> list[float]:

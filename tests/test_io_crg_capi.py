@@ -26,12 +26,12 @@ from pitchroll.io.crg import read_crg
 N = 41  # rows
 DU = 0.25  # REFERENCE_LINE_INCREMENT [m]
 V = np.array([-1.0, -0.5, 0.0, 0.5, 1.0])  # long sections [m]
-I = np.arange(N)
+ROW = np.arange(N)
 
 
 def grid() -> np.ndarray:
     """z[i, k] = 0.001 * (i + 10 (k + 1)) [m]: linear in u and v."""
-    return 0.001 * (I[:, None] + 10 * (np.arange(V.size)[None, :] + 1))
+    return 0.001 * (ROW[:, None] + 10 * (np.arange(V.size)[None, :] + 1))
 
 
 def write_kdbi(
@@ -90,7 +90,7 @@ def forward_sums(slope: np.ndarray, z0: float = 0.0) -> np.ndarray:
 
 # ---------------------------------------------------------------- reference line
 def test_varying_slope_channel_forward_convention(tmp_path: Path) -> None:
-    slope = 0.02 * np.sin(I / 3.0)
+    slope = 0.02 * np.sin(ROW / 3.0)
     prof = read_crg(write_kdbi(tmp_path / "s.crg", road=("REFERENCE_LINE_START_Z = 0.5",),
                                slope=slope))
     expected = forward_sums(slope, 0.5)
@@ -115,7 +115,7 @@ def test_header_slope_and_banking_without_channels(tmp_path: Path) -> None:
     """Constant slope 0.03 and banking 0.02 from the header alone (3 m over 100 m)."""
     road = ("REFERENCE_LINE_START_S = 0.03", "REFERENCE_LINE_START_B = 0.02")
     prof = read_crg(write_kdbi(tmp_path / "h.crg", road=road), offsets_m=(0.9, -0.9))
-    u = DU * I
+    u = DU * ROW
     np.testing.assert_allclose(prof.elevation_m[0], cut(grid(), 0.9) + 0.03 * u + 0.02 * 0.9,
                                atol=1e-12)
     np.testing.assert_allclose(prof.elevation_m[1], cut(grid(), -0.9) + 0.03 * u - 0.02 * 0.9,
@@ -132,7 +132,8 @@ def test_start_z_alone_adds_nothing(tmp_path: Path) -> None:
 
 def test_end_z_pins_both_ends(tmp_path: Path) -> None:
     slope = np.full(N, 0.01)
-    consistent = ("REFERENCE_LINE_START_Z = 1.0", f"REFERENCE_LINE_END_Z = {1.0 + 0.01 * DU * (N - 1)!r}")
+    end = 1.0 + 0.01 * DU * (N - 1)
+    consistent = ("REFERENCE_LINE_START_Z = 1.0", f"REFERENCE_LINE_END_Z = {end!r}")
     a = read_crg(write_kdbi(tmp_path / "a.crg", road=consistent, slope=slope))
     np.testing.assert_allclose(a.elevation_m[0], cut(grid(), 0.9) + forward_sums(slope, 1.0),
                                atol=1e-12)

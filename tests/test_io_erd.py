@@ -314,3 +314,34 @@ def test_writer_interval_digits(tmp_path: Path) -> None:
 def test_writer_unknown_units(tmp_path: Path) -> None:
     with pytest.raises(ProfileError, match="unknown elevation unit 'yards'"):
         write_erd(random_profile(1), tmp_path / "x.erd", units="yards")
+
+
+def test_no_xunits_warning_when_a_dist_channel_gives_the_distance(tmp_path: Path) -> None:
+    """The DIST channel's own unit (UNITSNAM) sets the distance: XUNITS is not needed."""
+    import warnings
+
+    rows = [f"{0.25 * i:g} {1.5 * i:g}" for i in range(20)]
+    lines = ["ERDFILEV2.00", "2,-1,-1,1,5,0.25", "SHORTNAMDIST    Z       ",
+             "UNITSNAMft      mm      ", "END", *rows]
+    write_lines(tmp_path / "d.erd", lines)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        prof = read_erd(tmp_path / "d.erd")
+    assert prof.metadata["distance_channel"] and prof.dx_m == pytest.approx(0.25 * 0.3048)
+    lines[2] = "SHORTNAMX       Z       "  # no distance channel: the interval needs XUNITS
+    write_lines(tmp_path / "x.erd", lines)
+    with pytest.warns(PitchrollWarning, match="no XUNITS line"):
+        read_erd(tmp_path / "x.erd")
+
+
+def test_utf8_bom_accepted_and_line2_infinities_refused(tmp_path: Path) -> None:
+    lines = list(LTPP_HEADER) + ltpp_rows()
+    path = tmp_path / "bom.erd"
+    path.write_bytes(b"\xef\xbb\xbf" + ("\r\n".join(lines) + "\r\n").encode("latin-1"))
+    assert read_erd(path).n_samples == 20
+    for field in range(5):
+        tokens = ["2", "20", "-1", "1", "5", "0.025"]
+        tokens[field] = "inf"
+        bad = [lines[0], ",".join(tokens), *lines[2:]]
+        with pytest.raises(ProfileError, match=r"line 2: bad format line .*fields 1-5 must be"):
+            read_erd(write_lines(tmp_path / f"inf{field}.erd", bad))

@@ -50,8 +50,9 @@ Fleet statistics per wheel path and position
     which the dynamic loads raise the damage at x above the same fleet's static damage.
 
 Summary
-    The share of the damage carried by the worst 5 % of the road (the top 5 % of
-    (path, x) cells by A(x), 0.05 for a perfectly smooth road); the peak amplification
+    The share of the damage carried by the worst 5 % of the road (the top 5 % of each
+    wheel path's positions by A(x), summed over the paths, over all the damage: 0.05 for a
+    perfectly smooth road); the peak amplification
     and where; and the spatial repeatability between vehicle types: the correlation
     coefficient, over x, of two types' mean dynamic load patterns on the same wheel
     path ([Cole1992]_ measured 0.7-0.9 between similar trucks).
@@ -1247,11 +1248,26 @@ def hotspot_table(fmap: FleetMap) -> Any:
 
 
 def worst_share(aggregate: FArray, fraction: float = WORST_FRACTION) -> float:
-    """Share of sum(aggregate) carried by the top `fraction` of its cells [-]."""
-    values = np.sort(np.ravel(aggregate))[::-1]
-    k = max(1, int(round(fraction * values.size)))
-    total = values.sum()
-    return float(values[:k].sum() / total) if total > 0 else float("nan")
+    """Share of the damage carried by the worst `fraction` of the road [-].
+
+    Parameters
+    ----------
+    aggregate : ndarray, shape (n_x,) or (n_paths, n_x)
+        A(x) per wheel path, (F2).
+    fraction : float
+        Share of the positions [-] (0.05: the worst 5 %).
+
+    Returns
+    -------
+    float
+        The damage in the worst `fraction` of the positions of each wheel path, summed over
+        the paths, over all damage: `fraction` for a uniform map (a smooth road), 1 at most.
+    """
+    a = np.atleast_2d(np.asarray(aggregate, dtype=float))
+    k = max(1, int(round(fraction * a.shape[1])))
+    top = np.sort(a, axis=1)[:, ::-1][:, :k].sum()
+    total = a.sum()
+    return float(top / total) if total > 0 else float("nan")
 
 
 def repeatability(fmap: FleetMap) -> dict[str, Any]:

@@ -1,0 +1,423 @@
+"""Fleets: loads at road positions, aggregate force, amplification, hot spots, WIM.
+
+Every expected value here comes from somewhere other than the code under test: the force
+histories of the spectral solver read directly, an independent state-space simulation of
+the quarter car (scipy.signal.lsim), numpy's weighted percentile, Gauss-Hermite tables,
+closed forms (static loads only, n copies) or physical limits (the mean of a zero-mean
+dynamic force).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pitchroll import fleet, wim
+from pitchroll.errors import OptionError, VehicleError
+from pitchroll.profile import RoadProfile
+from pitchroll.result import Result
+from pitchroll.spectral import analyze
+from pitchroll.synthetic import synthesize
+from pitchroll.vehicle import preset
+
+DX = 0.05
+SEED = preset("seed-truck-axle")
+
+
+def bump_road(x0: float = 300.0, length: float = 0.4, height: float = 0.005,
+              n: int = 12000) -> RoadProfile:
+    """Flat but for one half-cosine bump from x0 to x0 + length on both tracks."""
+    x = np.arange(n) * DX
+    z = np.where((x >= x0) & (x <= x0 + length),
+                 height * 0.5 * (1 - np.cos(2 * np.pi * (x - x0) / length)), 0.0)
+    return RoadProfile(np.vstack([z, z]), DX, source="bump")
+
+
+@pytest.fixture(scope="module")
+def smooth_road() -> RoadProfile:
+    return synthesize(1000.0, DX, iso_class="A", coherence="isotropic", seed=11,
+                      band_cycles_per_m=(0.01, 2.0))
+
+
+def run(profile: RoadProfile, entries: list[tuple], boundary: str = "closed",
+        footprint: float | None = 0.0) -> fleet.FleetRun:
+    """A fleet from (vehicle, model, spacing, speed_kmh, count) tuples."""
+    fl = fleet.Fleet(entries=tuple(
+        fleet.FleetEntry(label=f"type {i + 1}", vehicle=v, model=m, spacing_m=s,
+                         cases=(fleet.Case(1.0, kmh / 3.6, c),))
+        for i, (v, m, s, kmh, c) in enumerate(entries)))
+    return fleet.run_fleet(profile, fl, boundary=boundary, footprint_m=footprint, workers=1)
+
+
+# ------------------------------------------------------------------ loads on the road
+def quarter_force_lsim(profile: RoadProfile, speed_m_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Tire force of the seed quarter car by an independent state-space simulation.
+
+    States (y_s, y_s', y_u, y_u'); F = k_t (z - y_u) + c_t (z' - y_u'), compression positive.
+    """
+    from scipy.signal import lsim
+
+    ms = (1 - SEED.alpha) * SEED.sprung_mass
+    mu, k1, c1 = SEED.unsprung_mass[0], SEED.suspension_stiffness[0], SEED.suspension_damping[0]
+    k2, c2 = SEED.tire_stiffness[0], SEED.tire_damping[0]
+    a = np.array([[0, 1, 0, 0], [-k1 / ms, -c1 / ms, k1 / ms, c1 / ms], [0, 0, 0, 1],
+                  [k1 / mu, c1 / mu, -(k1 + k2) / mu, -(c1 + c2) / mu]])
+    b = np.array([[0, 0], [0, 0], [0, 0], [k2 / mu, c2 / mu]])
+    c = np.array([[0, 0, -k2, -c2]])
+    d = np.array([[k2, c2]])
+    x = profile.distance_m
+    fine = np.arange(x[0], x[-1], DX / 20)
+    z = np.interp(fine, x, profile.elevation_m[0])
+    zdot = np.gradient(z, fine) * speed_m_s
+    _, force, _ = lsim((a, b, c, d), np.column_stack([z, zdot]), (fine - fine[0]) / speed_m_s)
+    return fine, force
+
+
+@pytest.mark.parametrize("kmh", [30.0, 60.0, 90.0])
+def test_bump_peak_just_after_bump_for_every_wheel(kmh: float) -> None:
+    road = bump_road()
+    x_fine, f_fine = quarter_force_lsim(road, kmh / 3.6)
+    expected = x_fine[np.argmax(f_fine)]  # where the wheel-hop phase puts the peak
+    assert 300.0 < expected < 300.0 + kmh / 3.6 / 11.0  # within a wheel-hop period
+    for model, spacing in (("quarter", None), ("axle", None), ("bicycle", 5.0)):
+        result = analyze(road, SEED, model, kmh / 3.6, spacing_m=spacing, footprint_m=0.0)
+        loads = fleet.wheel_loads(result)
+        for w in range(loads.load_N.shape[0]):
+            peak = loads.x_m[np.argmax(loads.load_N[w])]
+            # every wheel peaks where the quarter car does (the bicycle's rear within a few
+            # samples: the body couples the axles), not at x0 +- the spacing
+            tol = 1.5 * DX if model != "bicycle" else 3 * DX
+            assert abs(peak - expected) <= tol, (model, w, peak, expected)
+
+
+def test_bump_peak_moves_with_speed_as_lsim() -> None:
+    # a long bump: the peak trails it by the wheel-hop phase, which changes with speed
+    road = bump_road(length=3.0, height=0.01)
+    expected = []
+    for kmh in (20.0, 40.0, 80.0):
+        x_fine, f_fine = quarter_force_lsim(road, kmh / 3.6)
+        expected.append(x_fine[np.argmax(f_fine)])
+        for model in ("quarter", "axle"):
+            r = analyze(road, SEED, model, kmh / 3.6, footprint_m=0.0)
+            loads = fleet.wheel_loads(r)
+            for row in loads.load_N:
+                assert abs(loads.x_m[np.argmax(row)] - expected[-1]) <= 1.5 * DX
+    assert len(set(np.round(expected, 2))) == 3  # the phase does move the peak with speed
+
+
+def test_one_vehicle_one_speed_reproduces_its_histories(smooth_road: RoadProfile) -> None:
+    for model, spacing in (("quarter", None), ("axle", None), ("bicycle", 5.0)):
+        r = analyze(smooth_road, SEED, model, 70 / 3.6, spacing_m=spacing, footprint_m=0.0)
+        fr = run(smooth_road, [(SEED, model, spacing, 70.0, 1.0)])
+        fmap = fleet.fleet_map(fr)
+        assert r.force_N is not None
+        hist = r.static_load_N[:, None] + r.force_N
+        if model == "bicycle":
+            k = round(5.0 / DX)
+            assert fmap.wheel_paths == (1,)
+            front, rear = hist[0], np.roll(hist[1], -k)  # rear at x when the front is at x + l
+            np.testing.assert_allclose(fmap.mean_load_N[0], 0.5 * (front + rear), rtol=1e-12)
+            loads = fleet.wheel_loads(r)
+            np.testing.assert_array_equal(loads.load_N[0], front)
+            np.testing.assert_array_equal(loads.load_N[1], rear)
+        else:
+            for ip in range(hist.shape[0]):
+                np.testing.assert_allclose(fmap.mean_load_N[ip], hist[ip], rtol=1e-12)
+                np.testing.assert_allclose(fmap.p95_load_N[ip], hist[ip], rtol=1e-12)
+                expected = (np.maximum(hist[ip], 0) / fleet.REFERENCE_WHEEL_LOAD_N) ** 4
+                np.testing.assert_allclose(fmap.aggregate[ip], expected, rtol=1e-12)
+
+
+def test_fractional_offset_is_the_band_limited_shift(smooth_road: RoadProfile) -> None:
+    from scipy.interpolate import CubicSpline
+
+    spacing = 5.025  # 100.5 samples
+    r = analyze(smooth_road, SEED, "bicycle", 60 / 3.6, spacing_m=spacing, boundary="periodic",
+                footprint_m=0.0)
+    loads = fleet.wheel_loads(r)
+    assert r.force_N is not None and r.distance_m is not None
+    n = r.force_N.shape[1]
+    xx = np.arange(n + 1) * DX
+    spline = CubicSpline(xx, np.append(r.force_N[1], r.force_N[1][0]), bc_type="periodic")
+    expected = r.static_load_N[1] + spline((np.arange(n) * DX + spacing) % (n * DX))
+    err = np.abs(loads.load_N[1] - expected).max()
+    assert err < 1e-2 * r.force_std_N[1]
+
+
+@pytest.mark.parametrize("boundary", ["closed", "periodic"])
+def test_mean_load_over_x_is_the_static_load(smooth_road: RoadProfile, boundary: str) -> None:
+    fr = run(smooth_road, [(SEED, "axle", None, 80.0, 2.0), (SEED, "bicycle", 4.0, 60.0, 1.0)],
+             boundary=boundary, footprint=None)
+    for p in fr.passages:
+        means = p.loads.load_N.mean(axis=1)
+        np.testing.assert_allclose(means, p.loads.static_load_N, rtol=1e-10)
+        assert np.all(p.loads.load_N.std(axis=1) > 1e-3 * p.loads.static_load_N)
+    fmap = fleet.fleet_map(fr)
+    np.testing.assert_allclose(fmap.mean_load_N.mean(axis=1), fmap.static_mean_load_N,
+                               rtol=1e-10)
+
+
+def test_lead_in_counts_the_window_only(smooth_road: RoadProfile) -> None:
+    r = analyze(smooth_road, SEED, "bicycle", 80 / 3.6, spacing_m=5.0, boundary="lead-in",
+                footprint_m=0.0)
+    loads = fleet.wheel_loads(r, smooth_road.x0_m)
+    assert r.distance_m is not None and r.force_N is not None
+    assert loads.x_m[0] == pytest.approx(r.window_m[0])
+    assert loads.x_m[-1] == pytest.approx(r.window_m[1] - 5.0)
+    k = round(5.0 / DX)
+    np.testing.assert_array_equal(loads.load_N[1], r.static_load_N[1] + r.force_N[1, k:])
+    # the lattice is the profile's: first index = samples of lead-in
+    assert loads.first_index == round((r.window_m[0] - smooth_road.x0_m) / DX)
+    fr = run(smooth_road, [(SEED, "bicycle", 5.0, 80.0, 1.0), (SEED, "quarter", None, 40.0, 1.0)],
+             boundary="lead-in")
+    fmap = fleet.fleet_map(fr)
+    starts = [p.loads.x_m[0] for p in fr.passages]
+    ends = [p.loads.x_m[-1] for p in fr.passages]
+    assert fmap.x_m[0] == pytest.approx(max(starts))
+    assert fmap.x_m[-1] == pytest.approx(min(ends))
+
+
+def test_road_loads_dataset(smooth_road: RoadProfile) -> None:
+    r = analyze(smooth_road, SEED, "axle", 80 / 3.6, footprint_m=0.0)
+    ds = fleet.road_loads(r)
+    assert ds["load"].dims == ("wheel", "x")
+    assert ds["load"].attrs["units"] == "N" and ds["x"].attrs["units"] == "m"
+    assert list(ds["wheel_path"].values) == [1, 2]
+
+
+# ------------------------------------------------------------------ fleet statistics
+def test_n_copies_are_n_times_one(smooth_road: RoadProfile) -> None:
+    one = fleet.fleet_map(run(smooth_road, [(SEED, "axle", None, 80.0, 1.0)]))
+    three = fleet.fleet_map(run(smooth_road, [(SEED, "axle", None, 80.0, 3.0)]))
+    split = fleet.fleet_map(run(smooth_road, [(SEED, "axle", None, 80.0, 1.0),
+                                              (SEED, "axle", None, 80.0, 2.0)]))
+    for other in (three, split):
+        np.testing.assert_allclose(other.aggregate, 3 * one.aggregate, rtol=1e-12)
+        np.testing.assert_allclose(other.static_aggregate, 3 * one.static_aggregate, rtol=1e-12)
+        np.testing.assert_allclose(other.amplification, one.amplification, rtol=1e-12)
+        np.testing.assert_allclose(other.mean_load_N, one.mean_load_N, rtol=1e-12)
+        np.testing.assert_allclose(other.p95_load_N, one.p95_load_N, rtol=1e-12)
+    assert fleet.repeatability(split)["mean_correlation"] == pytest.approx(1.0, abs=1e-12)
+
+
+def _static_result(model: str, n: int = 4000) -> Result:
+    static = np.array(SEED.static_loads(model))  # type: ignore[arg-type]
+    return Result(
+        solver="spectral", model=model, boundary="closed", speed_m_s=20.0,
+        spacing_m=5.0 if model == "bicycle" else None, vehicle=SEED, static_load_N=static,
+        force_std_N=np.zeros(static.size), rate_std_N_per_s=np.zeros(static.size),
+        window_m=(0.0, (n - 1) * DX), distance_m=np.arange(n) * DX,
+        force_N=np.zeros((static.size, n)), dx_m=DX)
+
+
+@pytest.mark.parametrize("exponent", [1.0, 4.0, 4.2])
+def test_static_loads_only_give_amplification_one(exponent: float) -> None:
+    road = RoadProfile(np.zeros((2, 4000)), DX)
+    entries = (fleet.FleetEntry("a", SEED, "axle", None, (fleet.Case(1.0, 20.0, 5.0),)),
+               fleet.FleetEntry("b", SEED, "bicycle", 5.0, (fleet.Case(1.0, 20.0, 2.0),)))
+    fl = fleet.Fleet(entries=entries)
+    passages = tuple(
+        fleet.Passage(entry=i, label=e.label, case=e.cases[0],
+                      loads=fleet.wheel_loads(_static_result(e.model)),
+                      result=_static_result(e.model))
+        for i, e in enumerate(entries))
+    fmap = fleet.fleet_map(fleet.FleetRun(fl, road, passages, "closed", 0.0), exponent)
+    np.testing.assert_array_equal(fmap.amplification, 1.0)
+    ps = np.array(SEED.static_loads("axle"))
+    pref = fleet.REFERENCE_WHEEL_LOAD_N
+    # path 1: the axle's left wheel (5 / day) and both bicycle wheels (2 / day each)
+    static_damage = 5 * (ps[0] / pref) ** exponent + 2 * 2 * (ps[0] / pref) ** exponent
+    np.testing.assert_allclose(fmap.aggregate[0], static_damage, rtol=1e-12)
+    assert fleet.worst_share(fmap.aggregate) == pytest.approx(0.05, abs=1e-4)
+    assert fmap.hotspots == ()
+    # the same from the solver on a flat road
+    flat = fleet.fleet_map(run(road, [(SEED, "axle", None, 80.0, 1.0)]), exponent)
+    np.testing.assert_allclose(flat.amplification, 1.0, rtol=1e-12)
+
+
+def test_weighted_quantile_matches_numpy() -> None:
+    rng = np.random.default_rng(3)
+    values = rng.normal(size=(7, 50))
+    weights = rng.uniform(0.1, 2.0, size=7)
+    for q in (0.025, 0.5, 0.95, 0.975):
+        expected = np.percentile(values, 100 * q, axis=0, method="inverted_cdf",
+                                 weights=np.broadcast_to(weights[:, None], values.shape))
+        np.testing.assert_array_equal(fleet.weighted_quantile(values, weights, q), expected)
+
+
+def test_hotspots_at_the_bumps_merged_into_stretches() -> None:
+    x = np.arange(12000) * DX
+    z = np.zeros_like(x)
+    for x0, h in ((150.0, 0.006), (420.0, 0.004)):
+        z += np.where((x >= x0) & (x <= x0 + 0.4), h * 0.5 * (1 - np.cos(2 * np.pi *
+                                                                       (x - x0) / 0.4)), 0.0)
+    road = RoadProfile(np.vstack([z, 0.5 * z]), DX, source="two bumps")
+    fr = run(road, [(SEED, "axle", None, 80.0, 100.0), (SEED, "bicycle", 5.0, 60.0, 50.0)])
+    fmap = fleet.fleet_map(fr, merge_m=2.0)
+    assert fmap.hotspots
+    first = fmap.hotspots[0]
+    assert first["rank"] == 1 and first["wheel_path"] == 1
+    assert 150.0 <= first["peak_m"] <= 152.0
+    assert first["peak_amplification"] == pytest.approx(fmap.amplification.max())
+    assert first["top_contributor"].startswith(("type 1: ", "type 2: "))
+    # stretches do not overlap and are separated by more than the merge distance
+    for path in fmap.wheel_paths:
+        spans = sorted((h["start_m"], h["end_m"]) for h in fmap.hotspots
+                       if h["wheel_path"] == path)
+        for (_, e0), (s1, _) in zip(spans, spans[1:], strict=False):
+            assert s1 - e0 > 2.0
+    peaks = {round(h["peak_m"]) for h in fmap.hotspots}
+    assert any(150 <= p <= 160 for p in peaks) and any(420 <= p <= 430 for p in peaks)
+    s = fleet.summary(fmap, fr)
+    assert s["peak_amplification"] == pytest.approx(first["peak_amplification"])
+    assert 0.05 < s["worst_5pct_damage_share"] <= 1.0
+
+
+def test_repeatability_lower_for_different_speeds(smooth_road: RoadProfile) -> None:
+    fmap = fleet.fleet_map(run(smooth_road, [(SEED, "axle", None, 40.0, 1.0),
+                                             (SEED, "axle", None, 90.0, 1.0)]))
+    rho = fleet.repeatability(fmap)["mean_correlation"]
+    assert -1.0 < rho < 0.99
+
+
+# ------------------------------------------------------------------ fleet file
+def write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "fleet.toml"
+    p.write_text(text)
+    return p
+
+
+GOOD = """
+[[fleet.vehicle]]
+vehicle = "seed-truck-axle"
+model = "bicycle"
+spacing = 5.0
+count = 120
+payload = [1.0]
+speed_kmh = [80.0]
+"""
+
+
+def test_example_fleet_loads() -> None:
+    fl = fleet.load_fleet(fleet.example_fleet_path())
+    assert len(fl.entries) == 3 and fl.per == "day"
+    assert fl.entries[0].weight == pytest.approx(300.0)
+    # mean 80, std 8 at 3 Gauss-Hermite points: 80 -+ sqrt(3) 8 with weights 1/6, 2/3, 1/6
+    speeds = sorted({round(c.speed_m_s * 3.6, 9) for c in fl.entries[0].cases})
+    np.testing.assert_allclose(speeds, [80 - 8 * math.sqrt(3), 80.0, 80 + 8 * math.sqrt(3)])
+    w = [c.weight for c in fl.entries[0].cases if c.payload_factor == 1.0]
+    np.testing.assert_allclose(sorted(w), sorted([300 * 0.8 / 6, 300 * 0.8 * 2 / 3,
+                                                  300 * 0.8 / 6]))
+
+
+def test_contract_example_and_relative_vehicle_file(tmp_path: Path) -> None:
+    fl = fleet.load_fleet(write(tmp_path, GOOD))
+    assert fl.entries[0].model == "bicycle" and fl.entries[0].spacing_m == 5.0
+    assert fl.entries[0].cases == (fleet.Case(1.0, 80 / 3.6, 120.0),)
+    (tmp_path / "truck.toml").write_text(SEED.to_toml())
+    fl = fleet.load_fleet(write(tmp_path, GOOD.replace('"seed-truck-axle"', '"truck.toml"')))
+    assert fl.entries[0].vehicle.sprung_mass == SEED.sprung_mass
+
+
+@pytest.mark.parametrize("change, field", [
+    (("speed_kmh = [80.0]", "speeds = [80.0]"), "fleet.vehicle[1].speeds"),
+    (("speed_kmh = [80.0]", ""), "speed_kmh"),
+    (("count = 120", "count = 120\nshare = 0.5"), "count"),
+    (("spacing = 5.0", ""), "spacing"),
+    (("count = 120", "count = -1"), "fleet.vehicle[1].count"),
+    (("count = 120", 'count = "120"'), "fleet.vehicle[1].count"),
+    (("payload = [1.0]", "payload = [1.0]\npayload_weights = [1, 2]"), "payload_weights"),
+    (("speed_kmh = [80.0]", "speed_kmh = [0.0]"), "speed_kmh"),
+    (("speed_kmh = [80.0]", "speed_mean_kmh = 20.0\nspeed_std_kmh = 15.0"), "speed_std_kmh"),
+    (('"seed-truck-axle"', '"no-such-truck"'), "fleet.vehicle[1].vehicle"),
+    (('model = "bicycle"', 'model = "tricycle"'), "fleet.vehicle[1].model"),
+    (('model = "bicycle"', ""), "fleet.vehicle[1].model"),
+])
+def test_bad_fleet_files_one_line_naming_file_and_field(tmp_path: Path, change: tuple[str, str],
+                                                        field: str) -> None:
+    p = write(tmp_path, GOOD.replace(*change))
+    with pytest.raises(VehicleError) as err:
+        fleet.load_fleet(p)
+    text = str(err.value)
+    assert "\n" not in text and str(p) in text and field in text, text
+
+
+@pytest.mark.parametrize("text, needle", [
+    ("[fleet]\nname = 'x'\n", "fleet.vehicle"),
+    ("nonsense = 1\n" + GOOD, "unknown top-level"),
+    ("[[fleet.vehicle]\n", "not a valid TOML"),
+    (GOOD + GOOD.replace("count = 120", "share = 0.2"), "count in every entry"),
+])
+def test_bad_fleet_documents(tmp_path: Path, text: str, needle: str) -> None:
+    with pytest.raises(VehicleError, match=needle):
+        fleet.load_fleet(write(tmp_path, text))
+
+
+def test_one_track_profile_refuses_axle_model() -> None:
+    road = RoadProfile(np.zeros(2000), DX, source="one track")
+    with pytest.raises(OptionError, match="one track"):
+        run(road, [(SEED, "axle", None, 80.0, 1.0)])
+
+
+def test_payload_factor_scales_static_loads(smooth_road: RoadProfile) -> None:
+    e = fleet.FleetEntry("a", SEED, "quarter", None, (fleet.Case(1.5, 20.0, 1.0),))
+    r = fleet.solve_case(smooth_road, e, e.cases[0], footprint_m=0.0)
+    ms = SEED.sprung_mass * (0.4 + 1.5 * 0.6)
+    expected = ((1 - SEED.alpha) * ms + SEED.unsprung_mass[0]) * 9.80665
+    assert r.static_load_N[0] == pytest.approx(expected, rel=1e-12)
+
+
+# ------------------------------------------------------------------ WIM
+def test_wim_single_vehicle_is_its_load_ratio(smooth_road: RoadProfile) -> None:
+    fr = run(smooth_road, [(SEED, "axle", None, 80.0, 10.0)])
+    r = fr.passages[0].result
+    assert r.force_N is not None
+    at = 500.0
+    i = round(at / DX)
+    a = wim.wim_assessment(fr, at)
+    ratio = (r.static_load_N.sum() + r.force_N[:, i].sum()) / r.static_load_N.sum()
+    s = a.per_type["fleet"]
+    assert s["axle_ratio"]["mean"] == pytest.approx(ratio, rel=1e-12)
+    assert s["gvw_error"]["mean"] == pytest.approx(ratio - 1, rel=1e-9, abs=1e-12)
+    assert s["gvw_error"]["std"] == 0.0
+    assert s["gvw_error"]["p2_5"] == s["gvw_error"]["p97_5"] == pytest.approx(ratio - 1)
+    assert a.stretch_x_m[0] == pytest.approx(at - 100) and a.stretch_x_m[-1] == pytest.approx(
+        at + 100)
+    rms = np.hypot(a.stretch_gvw_mean, a.stretch_gvw_std)
+    assert a.best_at_m == pytest.approx(a.stretch_x_m[np.argmin(rms)])
+    assert "dynamic-load part" in a.to_dict()["note"]
+
+
+def test_wim_tandem_group_and_fleet_spread(smooth_road: RoadProfile) -> None:
+    fr = run(smooth_road, [(SEED, "bicycle", 1.3, 80.0, 3.0), (SEED, "bicycle", 5.0, 60.0, 1.0)])
+    a = wim.wim_assessment(fr, 400.0, half_width_m=10.0)
+    tandem = fr.passages[0]
+    i = round(400.0 / DX) - tandem.loads.first_index
+    p = tandem.loads.load_N[:, i]
+    expected = p.sum() / tandem.loads.static_load_N.sum() - 1
+    groups = a.per_type["type 1"]["group_error"]
+    assert list(groups) == ["tandem (axles 1-2)"]
+    assert groups["tandem (axles 1-2)"]["mean"] == pytest.approx(expected, rel=1e-12)
+    assert a.per_type["type 2"]["group_error"] == {}
+    # fleet: two point masses with weights 3 and 1
+    e1 = a.per_type["type 1"]["gvw_error"]["mean"]
+    e2 = a.per_type["type 2"]["gvw_error"]["mean"]
+    mean = (3 * e1 + e2) / 4
+    assert a.per_type["fleet"]["gvw_error"]["mean"] == pytest.approx(mean, rel=1e-12)
+    std = math.sqrt((3 * (e1 - mean) ** 2 + (e2 - mean) ** 2) / 4)
+    assert a.per_type["fleet"]["gvw_error"]["std"] == pytest.approx(std, rel=1e-9)
+
+
+def test_axle_groups_rule() -> None:
+    assert wim.axle_groups([0.0, 3.0, 10.6, 11.7, 12.8]) == [[0], [1], [2, 3, 4]]
+    assert wim.axle_groups([0.0, 1.3]) == [[0, 1]]
+    assert wim.axle_groups([0.0, 2.5]) == [[0], [1]]
+
+
+def test_wim_outside_the_map_refused(smooth_road: RoadProfile) -> None:
+    fr = run(smooth_road, [(SEED, "quarter", None, 80.0, 1.0)])
+    with pytest.raises(OptionError, match="--at"):
+        wim.wim_assessment(fr, 5000.0)

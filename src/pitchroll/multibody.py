@@ -1,0 +1,601 @@
+"""Solvers for an assembled whole vehicle (:mod:`pitchroll.assembly`): spectral and time domain.
+
+Road input. Wheel w at x_w behind axle 1 on track t_w meets the road later than axle 1:
+``z_w(s) = z_t(s - x_w)``, so its spectrum is ``Z_w = Z_t exp(-i kappa x_w)`` (exact for
+any x_w, as the bicycle model's contact 2 in :mod:`pitchroll.spectral`), seen through its
+tire footprint: times ``sinc(kappa L_w / 2)`` (:func:`pitchroll.tire.footprint_factor`).
+
+Spectral solve (exact per frequency, omega = kappa v). The unsprung mass of a suspended
+wheel j is coupled only to its parent's point p_j (a body or a beam) and to the road, so it
+is eliminated exactly as in :mod:`pitchroll.model`: with ``s_j = k_s + i w c_s``,
+``t_j = k_t + i w c_t`` and ``d_j = s_j + t_j - w^2 m_j``,
+
+    u_j = (t_j Z_j + s_j p_j q) / d_j,   e_j = s_j (t_j - w^2 m_j) / d_j,   g_j = s_j t_j / d_j,
+
+and the bodies and beams (the core, a few coordinates) solve
+
+    [K_0 + i w C_0 - w^2 M_0 + sum_j e_j p_j p_j^T + sum_d t_d p_d p_d^T] q
+        = sum_j g_j Z_j p_j + sum_d t_d Z_d p_d
+
+(d: wheels riding directly on a beam), batched over frequencies. The pavement force is
+``F_j = t_j (Z_j - u_j)`` (``t_d (Z_d - p_d q)``). The generic solve of the whole
+``(K + i w C - w^2 M) q = (Kz + i w Cz) Z`` (:func:`generic_force_spectra`) is the
+independent check and the benchmark's baseline.
+
+Boundaries and statistics are those of the two-contact models (:mod:`pitchroll.boundary`,
+:func:`pitchroll.spectral.statistics`). For ``lead-in`` the lead-in adds the last wheel's
+distance x_max (it reaches the first sample last) and the zero pad covers x_max, so the
+delayed inputs wrap around onto flat road only.
+
+Time domain (:func:`simulate`): the same reduced equations in state space
+``x = (q, M q' - Cz z)`` (as :func:`pitchroll.model.state_space`), each wheel's input the
+cubic spline through the delayed (and footprint-filtered) track, discretized exactly for
+the piecewise-cubic input (:func:`pitchroll.timedomain._cubic_hold`) and run mode by mode;
+``periodic``/``closed`` are solved for the periodic steady state exactly (per mode,
+``xi_0 = xi_N / (1 - lambda^N)``, the limit of driving the loop until every mode has
+decayed), ``lead-in`` from rest.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pitchroll import boundary as bnd
+from pitchroll.assembly import AssembledVehicle, WholeVehicle, assemble
+from pitchroll.errors import OptionError, ProfileError
+from pitchroll.profile import RoadProfile
+from pitchroll.result import Result
+from pitchroll.spectral import RoadSpectrum, road_spectrum, statistics
+from pitchroll.tire import check_footprint, footprint_factor
+
+Array = NDArray[np.float64]
+CArray = NDArray[np.complex128]
+
+#: Elements of the batched (P, F, n, n) core matrix computed at once (memory bound).
+CHUNK_ELEMENTS = 1 << 22
+
+
+def as_assembled(vehicle: AssembledVehicle | WholeVehicle) -> AssembledVehicle:
+    """An assembled model from a description or an assembled model."""
+    return vehicle if isinstance(vehicle, AssembledVehicle) else assemble(vehicle)
+
+
+def footprints(vehicle: AssembledVehicle, footprint_m: float | None) -> Array:
+    """Footprint per wheel [m]: the description's, or `footprint_m` for every wheel."""
+    if footprint_m is None:
+        return np.asarray(vehicle.wheel_footprint_m, dtype=float)
+    return np.full(vehicle.n_wheels, check_footprint(footprint_m, "footprint_m"))
+
+
+def setup(
+    profile: RoadProfile,
+    vehicle: AssembledVehicle,
+    speed_m_s: float,
+    *,
+    boundary: str = bnd.DEFAULT_BOUNDARY,
+    lead_in_m: float | None = None,
+) -> bnd.Setup:
+    """Validate the options and condition the profile's tracks for a whole vehicle."""
+    if boundary not in bnd.BOUNDARIES:
+        raise OptionError(f"unknown boundary '{boundary}'; allowed: {', '.join(bnd.BOUNDARIES)}")
+    if not (isinstance(speed_m_s, (int, float)) and math.isfinite(speed_m_s) and speed_m_s > 0):
+        raise OptionError(f"speed must be a number > 0, got {speed_m_s!r}")
+    bnd.check_lead_in(boundary, lead_in_m)
+    paths = vehicle.description.wheel_paths
+    if paths == 2 and profile.n_tracks != 2:
+        raise ProfileError(
+            f"{profile.source}: the vehicle '{vehicle.name}' has two wheel paths "
+            "(wheel_paths = 2) and needs two tracks (left, right); the profile has one: use "
+            "a pitch-plane vehicle (wheel_paths = 1)"
+        )
+    x_max = float(vehicle.wheel_x_m.max())
+    if x_max >= profile.length_m / 2:
+        raise OptionError(
+            f"the vehicle '{vehicle.name}' is {x_max:g} m long (axle 1 to the last axle); the "
+            f"profile ({profile.length_m:g} m) must be longer than twice that"
+        )
+    lead = 0.0
+    if boundary == "lead-in":
+        if lead_in_m is None:
+            rate = vehicle.slowest_decay_rate
+            if rate <= 0:
+                raise OptionError(
+                    "the vehicle has an undamped mode (all damping zero?); a lead-in cannot "
+                    "be found: use boundary 'periodic'"
+                )
+            lead = speed_m_s * math.log(1.0 / bnd.LEAD_IN_DECAY) / rate + x_max
+        else:
+            lead = float(lead_in_m)
+    return bnd.condition(profile, profile.elevation_m[:paths], model="vehicle",
+                         boundary=boundary, lead_m=lead)
+
+
+def pad_samples(vehicles: Sequence[AssembledVehicle], speed_m_s: float, dx_m: float) -> int:
+    """Zero pad [samples] for ``lead-in``: the response dies out to :data:`boundary.PAD_DECAY`
+    (at least :data:`boundary.PAD_TIME_S` of travel) after the last wheel has left the data."""
+    dist = bnd.PAD_TIME_S * speed_m_s
+    for v in vehicles:
+        rate = v.slowest_decay_rate
+        if rate > 0:
+            dist = max(dist, speed_m_s * math.log(1.0 / bnd.PAD_DECAY) / rate)
+    x_max = max(float(v.wheel_x_m.max()) for v in vehicles)
+    return int(math.ceil((dist + x_max + bnd.RAMP_M) / dx_m)) + 4
+
+
+def wheel_spectra(road: RoadSpectrum, vehicle: AssembledVehicle, footprint_m: Array) -> CArray:
+    """Road spectrum under each wheel: ``Z_t exp(-i kappa x_w) sinc(kappa L_w / 2)`` [m]."""
+    kappa = road.kappa_rad_per_m
+    out = np.empty((vehicle.n_wheels, kappa.size), dtype=complex)
+    delays: dict[float, CArray] = {}
+    factors: dict[float, Array] = {}
+    for w in range(vehicle.n_wheels):
+        x = float(vehicle.wheel_x_m[w])
+        foot = float(footprint_m[w])
+        if x not in delays:
+            delays[x] = np.exp(-1j * kappa * x)
+        if foot not in factors:
+            factors[foot] = footprint_factor(kappa, foot)
+        out[w] = road.spectra[vehicle.wheel_track[w] - 1] * delays[x] * factors[foot]
+    return out
+
+
+def core_response(
+    omega: Array, vehicles: Sequence[AssembledVehicle], z_wheels: CArray
+) -> tuple[CArray, CArray, CArray]:
+    """The fast exact solve (module docstring) for parameter sets of one structure.
+
+    Parameters
+    ----------
+    omega : ndarray, shape (F,)
+        Angular frequencies [rad/s].
+    vehicles : sequence of AssembledVehicle, length P
+        Models with the same coordinates and wheels (e.g. the points of a sweep).
+    z_wheels : ndarray, shape (F,) per wheel: (n_wheels, F) or (P, n_wheels, F)
+        Road spectra under the wheels [m].
+
+    Returns
+    -------
+    forces : ndarray, shape (P, n_wheels, F)
+        Pavement force spectra [N].
+    q : ndarray, shape (P, n, F)
+        Spectra of all reduced coordinates (core, then unsprung masses).
+    parent : ndarray, shape (P, n_wheels, F)
+        Spectrum of each wheel's parent point (its suspension's upper end) [m].
+    """
+    first = vehicles[0]
+    P = len(vehicles)
+    nc = first.n_core
+    n = first.M.shape[0]
+    nw = first.n_wheels
+    cw = np.array(first.corner_wheels, dtype=int)
+    dw = np.array(first.direct_wheels, dtype=int)
+    Z = np.broadcast_to(z_wheels, (P, nw, omega.size))
+    stack = lambda name: np.stack([getattr(v, name) for v in vehicles])  # noqa: E731
+    M0, C0, K0 = stack("core_M"), stack("core_C"), stack("core_K")
+    rows = np.concatenate([stack("corner_rows"), stack("direct_rows")], axis=1)  # (P,nt,nc)
+    outer = np.einsum("pti,ptj->ptij", rows, rows).reshape(P, -1, nc * nc)
+    ks, cs, mu = stack("corner_stiffness_N_m"), stack("corner_damping_Ns_m"), stack(
+        "corner_mass_kg")
+    kt, ct = stack("tire_stiffness_N_m"), stack("tire_damping_Ns_m")
+    forces = np.empty((P, nw, omega.size), dtype=complex)
+    q = np.empty((P, n, omega.size), dtype=complex)
+    parent = np.empty((P, nw, omega.size), dtype=complex)
+    step = max(1, CHUNK_ELEMENTS // max(1, P * nc * nc))
+    for a in range(0, omega.size, step):
+        w = omega[a : a + step]
+        iw = 1j * w
+        w2 = w * w
+        z = Z[:, :, a : a + step]
+        t = kt[:, :, None] + iw * ct[:, :, None]  # (P, nw, f)
+        s = ks[:, :, None] + iw * cs[:, :, None]  # (P, ncorner, f)
+        tc = t[:, cw]
+        v = tc - w2 * mu[:, :, None]
+        d = s + v
+        e = s * v / d
+        g = s * tc / d
+        coef = np.concatenate([e, t[:, dw]], axis=1)  # (P, nt, f)
+        gain = np.concatenate([g * z[:, cw], t[:, dw] * z[:, dw]], axis=1)
+        D = (K0[:, None] + iw[None, :, None, None] * C0[:, None]
+             - w2[None, :, None, None] * M0[:, None])
+        D = D + np.matmul(np.swapaxes(coef, 1, 2), outer).reshape(P, w.size, nc, nc)
+        rhs = np.matmul(np.swapaxes(gain, 1, 2), rows)  # (P, f, nc)
+        qc = np.linalg.solve(D, rhs[..., None])[..., 0]  # (P, f, nc)
+        pq = np.matmul(rows, np.swapaxes(qc, 1, 2))  # (P, nt, f): parent point motion
+        nco = cw.size
+        u = (tc * z[:, cw] + s * pq[:, :nco]) / d
+        forces[:, cw, a : a + step] = tc * (z[:, cw] - u)
+        forces[:, dw, a : a + step] = t[:, dw] * (z[:, dw] - pq[:, nco:])
+        q[:, :nc, a : a + step] = np.swapaxes(qc, 1, 2)
+        q[:, nc:, a : a + step] = u
+        parent[:, cw, a : a + step] = pq[:, :nco]
+        parent[:, dw, a : a + step] = pq[:, nco:]
+    return forces, q, parent
+
+
+def generic_force_spectra(omega: Array, vehicle: AssembledVehicle, z_wheels: CArray) -> CArray:
+    """Force spectra by the plain batched solve of ``(K + i w C - w^2 M) q = (Kz + i w Cz) Z``
+    per frequency (the independent check and the benchmark baseline). Shape (n_wheels, F)."""
+    iw = 1j * omega[:, None, None]
+    dyn = vehicle.K + iw * vehicle.C - (omega * omega)[:, None, None] * vehicle.M
+    rhs = (vehicle.Kz + iw * vehicle.Cz) @ z_wheels.T[:, :, None]  # (F, n, 1)
+    qv = np.linalg.solve(dyn, rhs)[..., 0]  # (F, n)
+    t = vehicle.tire_stiffness_N_m + 1j * omega[:, None] * vehicle.tire_damping_Ns_m
+    return np.asarray((t * (z_wheels.T - qv @ vehicle.contact_rows.T)).T)
+
+
+def _std(road: RoadSpectrum, spectra: CArray, speed_m_s: float, first: int) -> Array:
+    """Standard deviation of each row of `spectra` over the statistics window."""
+    if spectra.shape[0] == 0:
+        return np.zeros(0)
+    return statistics(road, spectra, speed_m_s, first, histories=False)[0]
+
+
+def analyze(
+    profile: RoadProfile,
+    vehicle: AssembledVehicle | WholeVehicle,
+    speed_m_s: float,
+    *,
+    boundary: str = bnd.DEFAULT_BOUNDARY,
+    lead_in_m: float | None = None,
+    footprint_m: float | None = None,
+    histories: bool = True,
+    points: Sequence[tuple[str, float, float]] = (),
+) -> Result:
+    """Dynamic tire forces of every wheel of a whole vehicle by the exact spectral method.
+
+    Parameters
+    ----------
+    profile : RoadProfile
+        One track (``wheel_paths = 1``) or two (left, right).
+    vehicle : AssembledVehicle or WholeVehicle
+    speed_m_s : float
+        Speed [m/s].
+    boundary : {"closed", "lead-in", "periodic"}
+        See :mod:`pitchroll.boundary`.
+    lead_in_m : float, optional
+        Override the lead-in excluded from the statistics [m] (``lead-in`` only).
+    footprint_m : float, optional
+        Tire footprint for every wheel [m] (default: each axle's ``tire_footprint``,
+        else :data:`pitchroll.tire.DEFAULT_FOOTPRINT_M`); 0 is the point contact.
+    histories : bool
+        Keep the force and rate histories in the result.
+    points : sequence of (body, x [m], y [m])
+        Points whose rms vertical acceleration is reported (besides each body's centre).
+
+    Returns
+    -------
+    Result
+        ``model="vehicle"``; the body outputs in ``extras``.
+    """
+    return analyze_many(profile, [as_assembled(vehicle)], speed_m_s, boundary=boundary,
+                        lead_in_m=lead_in_m, footprint_m=footprint_m, histories=histories,
+                        points=points)[0]
+
+
+def analyze_many(
+    profile: RoadProfile,
+    vehicles: Sequence[AssembledVehicle],
+    speed_m_s: float,
+    *,
+    boundary: str = bnd.DEFAULT_BOUNDARY,
+    lead_in_m: float | None = None,
+    footprint_m: float | None = None,
+    histories: bool = False,
+    points: Sequence[tuple[str, float, float]] = (),
+) -> list[Result]:
+    """:func:`analyze` for parameter sets of one structure (a sweep), sharing the profile's
+    conditioning and spectrum, the wheels' delayed inputs and the solve's batching.
+
+    The set-up (lead-in, pad) is that of the first vehicle's slowest mode and the longest
+    pad, so every point of a sweep uses the same window.
+    """
+    if not vehicles:
+        return []
+    first = vehicles[0]
+    for v in vehicles[1:]:
+        if v.coordinates != first.coordinates or v.wheel_labels != first.wheel_labels:
+            raise OptionError("analyze_many needs vehicles of one structure (same bodies, "
+                              "groups and axles)")
+    st = setup(profile, first, speed_m_s, boundary=boundary, lead_in_m=lead_in_m)
+    pad = pad_samples(vehicles, speed_m_s, st.dx_m) if st.boundary == "lead-in" else 0
+    road = road_spectrum(st, pad)
+    omega = road.kappa_rad_per_m * speed_m_s
+    feet = [footprints(v, footprint_m) for v in vehicles]
+    same_inputs = all(np.array_equal(v.wheel_x_m, first.wheel_x_m) and np.array_equal(f, feet[0])
+                      for v, f in zip(vehicles, feet, strict=True))
+    if same_inputs:
+        z_w: CArray = wheel_spectra(road, first, feet[0])
+    else:
+        z_w = np.stack([wheel_spectra(road, v, f) for v, f in zip(vehicles, feet, strict=True)])
+    out: list[Result] = []
+    step = max(1, CHUNK_ELEMENTS // max(1, omega.size * first.n_core ** 2))
+    for a in range(0, len(vehicles), step):
+        chunk = list(vehicles[a : a + step])
+        zc = z_w if same_inputs else z_w[a : a + step]
+        forces, q, parent = core_response(omega, chunk, zc)
+        for p, v in enumerate(chunk):
+            out.append(_result(profile, st, road, v, speed_m_s, feet[a + p], forces[p], q[p],
+                               parent[p], omega, histories, points))
+    return out
+
+
+def _result(
+    profile: RoadProfile,
+    st: bnd.Setup,
+    road: RoadSpectrum,
+    v: AssembledVehicle,
+    speed_m_s: float,
+    feet: Array,
+    forces: CArray,
+    q: CArray,
+    parent: CArray,
+    omega: Array,
+    histories: bool,
+    points: Sequence[tuple[str, float, float]],
+) -> Result:
+    from pitchroll.bandwidth import wheel_hop_hz
+
+    first = st.first_sample
+    f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
+                                              histories=True)
+    assert f_hist is not None and r_hist is not None
+    static = v.static_load_N
+    lift = np.mean(static[:, None] + f_hist <= 0.0, axis=-1)
+    extras = body_outputs(road, v, speed_m_s, first, q, parent, omega, points)
+    hop = wheel_hop_hz(v.M, v.K)
+    warnings: list[str] = []
+    result = Result(
+        solver="spectral",
+        model="vehicle",
+        boundary=st.boundary,
+        speed_m_s=float(speed_m_s),
+        spacing_m=None,
+        vehicle=v,
+        static_load_N=np.asarray(static, dtype=float),
+        force_std_N=np.asarray(f_std, dtype=float),
+        rate_std_N_per_s=np.asarray(r_std, dtype=float),
+        window_m=(st.x0_m + st.dx_m * first, st.x0_m + st.dx_m * (st.n_samples - 1)),
+        distance_m=(np.asarray(st.x0_m + st.dx_m * np.arange(first, st.n_samples), dtype=float)
+                    if histories else None),
+        force_N=f_hist if histories else None,
+        rate_N_per_s=r_hist if histories else None,
+        source=st.source,
+        conditioning=(*profile.history, *st.steps),
+        lead_in_m=st.lead_in_m,
+        contact_labels=v.wheel_labels,
+        contact_offset_m=tuple(float(x) for x in v.wheel_x_m),
+        contact_track=v.wheel_track,
+        footprint_m=tuple(float(f) for f in feet),
+        dx_m=float(st.dx_m),
+        wheel_hop_hz=float(hop),
+        lift_off_fraction=np.asarray(lift, dtype=float),
+        extras=extras,
+    )
+    warnings.extend(_warnings(result))
+    if warnings:
+        from dataclasses import replace
+
+        result = replace(result, warnings=tuple(warnings))
+    return result
+
+
+def _warnings(result: Result) -> list[str]:
+    """Band-limited profile and wheel lift-off: one line each, emitted and recorded."""
+    from pitchroll import bandwidth, warn
+
+    lines: list[str] = []
+    if result.band_limited:
+        lines.append(warn.emit(bandwidth.message(result.source, result.dx_m, result.speed_m_s,
+                                                 result.bandwidth_hz, result.wheel_hop_hz),
+                               stacklevel=4))
+    lift = result.lift_off_fraction
+    if lift is not None and np.any(lift > 0):
+        worst = int(np.argmax(lift))
+        n = int(np.count_nonzero(lift > 0))
+        lines.append(warn.emit(
+            f"{result.source}: {n} wheel(s) leave the road in the linear answer (total tire "
+            f"force <= 0; worst {result.labels[worst]}, {100 * lift[worst]:.3g} % of the "
+            "window): DLC and std(dF/dt) there are not physical", stacklevel=4))
+    return lines
+
+
+def body_outputs(
+    road: RoadSpectrum,
+    v: AssembledVehicle,
+    speed_m_s: float,
+    first: int,
+    q: CArray,
+    parent: CArray,
+    omega: Array,
+    points: Sequence[tuple[str, float, float]] = (),
+) -> dict[str, Any]:
+    """rms bounce [m], pitch and roll [rad] and centre-of-mass vertical acceleration
+    [m/s^2] per body, rms suspension stroke per wheel [m] (None for a wheel riding on a
+    beam) and per group side, rms vertical acceleration at the requested points."""
+    desc = v.description
+    rows: list[Array] = []
+    for b in desc.body:
+        z, pitch, roll = v.body_rows[b.name]
+        rows.append(z)
+        rows.append(pitch if pitch is not None else np.zeros_like(z))
+        rows.append(roll if roll is not None else np.zeros_like(z))
+    disp = np.array(rows) @ q  # (3 n_bodies, F)
+    acc_rows = [v.point_row(b.name, b.x, 0.0) for b in desc.body]
+    acc_rows += [v.point_row(name, x, y) for name, x, y in points]
+    acc = -(omega * omega) * (np.array(acc_rows) @ q)
+    nc = v.n_core
+    stroke = np.zeros((v.n_wheels, omega.size), dtype=complex)
+    for j, w in enumerate(v.corner_wheels):
+        stroke[w] = parent[w] - q[nc + j]
+    groups = list(v.group_stroke_rows)
+    gstroke = (np.array([v.group_stroke_rows[k] for k in groups]) @ q if groups
+               else np.zeros((0, omega.size), dtype=complex))
+    stds = _std(road, np.concatenate([disp, acc, stroke, gstroke]), speed_m_s, first)
+    nb = len(desc.body)
+    disp_std = stds[: 3 * nb].reshape(nb, 3)
+    acc_std = stds[3 * nb : 3 * nb + len(acc_rows)]
+    stroke_std = stds[3 * nb + len(acc_rows) : 3 * nb + len(acc_rows) + v.n_wheels]
+    g_std = stds[3 * nb + len(acc_rows) + v.n_wheels :]
+    bodies = []
+    for i, b in enumerate(desc.body):
+        _, pitch, roll = v.body_rows[b.name]
+        bodies.append({
+            "name": b.name,
+            "bounce_rms_m": float(disp_std[i, 0]),
+            "pitch_rms_rad": float(disp_std[i, 1]) if pitch is not None else None,
+            "roll_rms_rad": float(disp_std[i, 2]) if roll is not None else None,
+            "acceleration_rms_m_s2": float(acc_std[i]),
+        })
+    direct = set(v.direct_wheels)
+    return {
+        "bodies": bodies,
+        "suspension_stroke_rms_m": [None if w in direct else float(stroke_std[w])
+                                    for w in range(v.n_wheels)],
+        "group_stroke_rms_m": {k: float(x) for k, x in zip(groups, g_std, strict=True)},
+        "acceleration_points": [
+            {"body": name, "x_m": float(x), "y_m": float(y),
+             "acceleration_rms_m_s2": float(acc_std[nb + i])}
+            for i, (name, x, y) in enumerate(points)
+        ],
+    }
+
+
+# ---------------------------------------------------------------------- time domain
+def state_space(v: AssembledVehicle) -> dict[str, Array]:
+    """``x' = A x + B z``, ``F = Cf x + Df z + Ef z'`` with ``x = (q, M q' - Cz z)``.
+
+    Raises
+    ------
+    OptionError
+        When M is singular (a massless coordinate: a beam of zero mass).
+    """
+    M, C, K, Kz, Cz = v.M, v.C, v.K, v.Kz, v.Cz
+    if np.linalg.cond(M) > 1e12:
+        raise OptionError(
+            f"the time-domain solver needs a regular mass matrix; '{v.name}' has a massless "
+            "coordinate (a group beam of zero mass?): use the spectral solver"
+        )
+    Minv = np.linalg.inv(M)
+    n = M.shape[0]
+    A = np.block([[np.zeros((n, n)), Minv], [-K, -C @ Minv]])
+    B = np.vstack([Minv @ Cz, Kz - C @ Minv @ Cz])
+    kt, ct = v.tire_stiffness_N_m, v.tire_damping_Ns_m
+    Fq = -kt[:, None] * v.contact_rows
+    Fqd = -ct[:, None] * v.contact_rows
+    return {
+        "A": A,
+        "B": B,
+        "Cf": np.hstack([Fq, Fqd @ Minv]),
+        "Df": np.diag(kt) + Fqd @ Minv @ Cz,
+        "Ef": np.diag(ct),
+    }
+
+
+def simulate(
+    profile: RoadProfile,
+    vehicle: AssembledVehicle | WholeVehicle,
+    speed_m_s: float,
+    *,
+    boundary: str = bnd.DEFAULT_BOUNDARY,
+    lead_in_m: float | None = None,
+    footprint_m: float | None = None,
+    histories: bool = True,
+) -> Result:
+    """The same forces by time-domain simulation of the assembled equations (module
+    docstring); same arguments as :func:`analyze`. Body outputs are not computed."""
+    from scipy.interpolate import CubicSpline
+    from scipy.signal import lfilter
+
+    from pitchroll.bandwidth import wheel_hop_hz
+    from pitchroll.timedomain import _cubic_hold
+    from pitchroll.tire import filter_tracks
+
+    v = as_assembled(vehicle)
+    st = setup(profile, v, speed_m_s, boundary=boundary, lead_in_m=lead_in_m)
+    feet = footprints(v, footprint_m)
+    ss = state_space(v)
+    n = st.n_samples
+    dx = st.dx_m
+    h = dx / speed_m_s
+    periodic = st.periodic
+    x_max = float(v.wheel_x_m.max())
+    n_before = int(math.ceil(x_max / dx)) + 8
+    x = dx * np.arange(n)
+    splines = []
+    for w in range(v.n_wheels):
+        track = st.tracks[v.wheel_track[w] - 1]
+        if feet[w] > 0:
+            if not periodic:
+                raise OptionError("the time-domain solver applies a footprint on periodic "
+                                  "boundaries only; use footprint 0 with lead-in")
+            track = filter_tracks(track[None], dx, feet[w])[0]
+        xs = x - v.wheel_x_m[w]
+        if periodic:
+            base = CubicSpline(dx * np.arange(n + 1), np.append(track, track[0]),
+                               bc_type="periodic")
+            vals = base(np.mod(xs, dx * n))
+            splines.append(CubicSpline(dx * np.arange(n + 1), np.append(vals, vals[0]),
+                                       bc_type="periodic"))
+        else:
+            base = CubicSpline(dx * np.arange(-n_before, n),
+                               np.concatenate([np.zeros(n_before), track]))
+            vals = np.where(xs < 0, 0.0, base(np.maximum(xs, 0.0)))
+            splines.append(CubicSpline(dx * np.arange(-n_before, n),
+                                       np.concatenate([np.zeros(n_before), vals])))
+    u = np.vstack([s(x) for s in splines])
+    du = np.vstack([s(x, 1) for s in splines]) * speed_m_s
+    ddu = np.vstack([s(x, 2) for s in splines]) * speed_m_s**2
+    first_piece = 0 if periodic else n_before
+    pieces = [s.c[:, first_piece : first_piece + n] for s in splines]
+    A, B = ss["A"], ss["B"]
+    phi, gains = _cubic_hold(A, B, h)
+    lam, V = np.linalg.eig(phi)
+    Vinv = np.linalg.inv(V)
+    drive = np.zeros((A.shape[0], n))
+    for j in range(4):
+        a_j = np.vstack([p[3 - j] for p in pieces]) * speed_m_s**j
+        drive[:, : a_j.shape[1]] += gains[j] @ a_j
+    modal = Vinv @ drive
+    xi = np.empty((lam.size, n), dtype=complex)
+    for k in range(lam.size):
+        run = lfilter([1.0], [1.0, -lam[k]], np.concatenate([[0.0], modal[k]]))
+        if periodic:
+            run = run + run[n] / (1.0 - lam[k] ** n) * lam[k] ** np.arange(n + 1)
+        xi[k] = run[:n]
+    states = (V @ xi).real
+    force = ss["Cf"] @ states + ss["Df"] @ u + ss["Ef"] @ du
+    rate = ss["Cf"] @ (A @ states + B @ u) + ss["Df"] @ du + ss["Ef"] @ ddu
+    start = st.first_sample
+    f_hist, r_hist = force[:, start:], rate[:, start:]
+    static = v.static_load_N
+    return Result(
+        solver="time-domain",
+        model="vehicle",
+        boundary=st.boundary,
+        speed_m_s=float(speed_m_s),
+        spacing_m=None,
+        vehicle=v,
+        static_load_N=np.asarray(static, dtype=float),
+        force_std_N=f_hist.std(axis=1),
+        rate_std_N_per_s=r_hist.std(axis=1),
+        window_m=(st.x0_m + dx * start, st.x0_m + dx * (n - 1)),
+        distance_m=(np.asarray(st.x0_m + dx * np.arange(start, n), dtype=float)
+                    if histories else None),
+        force_N=f_hist if histories else None,
+        rate_N_per_s=r_hist if histories else None,
+        source=st.source,
+        conditioning=(*profile.history, *st.steps),
+        lead_in_m=st.lead_in_m,
+        contact_labels=v.wheel_labels,
+        contact_offset_m=tuple(float(x) for x in v.wheel_x_m),
+        contact_track=v.wheel_track,
+        footprint_m=tuple(float(f) for f in feet),
+        dx_m=float(dx),
+        wheel_hop_hz=float(wheel_hop_hz(v.M, v.K)),
+        lift_off_fraction=np.mean(static[:, None] + f_hist <= 0.0, axis=-1),
+    )

@@ -35,11 +35,16 @@ def test_iri_json_matches_reference() -> None:
     code, out, _ = run("iri", str(PROFILE_1), "--segment", "100", "--start", "478.5", "--json")
     assert code == 0
     data = json.loads(out)
-    got = [s["iri"][0] for s in data["segments"]]
+    complete = [s for s in data["segments"] if not s["partial"]]
+    got = [s["iri"][0] for s in complete]
     assert got == pytest.approx([3.2898, 2.4396, 3.5671, 4.0826, 2.7246], abs=0.002)
     assert data["segments"][0]["start"] == 478.5 and data["segments"][0]["end"] == 578.5
-    assert data["mean"] == pytest.approx([sum(got) / 5])
+    assert data["mean"] == pytest.approx([sum(got) / 5])  # over the complete segments
     assert data["mri"] == pytest.approx(sum(got) / 5)
+    # the rest, 978.5-1022 m, is listed and flagged
+    last = data["segments"][-1]
+    assert len(data["segments"]) == 6 and last["partial"] is True
+    assert (last["start"], last["end"], last["length"]) == pytest.approx((978.5, 1022.0, 43.5))
 
 
 @needs_profile
@@ -47,7 +52,9 @@ def test_iri_text_and_ltpp() -> None:
     code, out, _ = run("iri", str(PROFILE_1), "--segment", "20", "--start", "478.5")
     assert code == 0
     lines = out.strip().splitlines()
-    assert len(lines) == 1 + 27 + 1 and lines[-1].split()[0] == "mean"
+    assert len(lines) == 1 + 27 + 1 + 1 and lines[-1].split()[0] == "mean"
+    assert "partial" in lines[-2] and "1018.50" in lines[-2] and "1022.00" in lines[-2]
+    assert all("partial" not in line for line in lines[1:-2])
     code, out, _ = run("iri", str(PROFILE_1), "--segment", "100", "--ltpp", "--json")
     assert code == 0 and json.loads(out)["convention"] == "ltpp"
 
@@ -81,6 +88,7 @@ def test_synth_then_roughness_and_iri(tmp_path: Path, monkeypatch: pytest.Monkey
     assert code == 0, err
     data = json.loads(out)
     assert data["iso8608_class"] == ["D", "D"]
+    assert data["iso8608_quality"] == ["ok", "ok"] and data["iso8608_reasons"] == [[], []]
     assert data["waviness"] == pytest.approx([2.0, 2.0], abs=0.15)
     assert len(data["psr"]) == 2 and all(0 < p < 5 for p in data["psr"])
     assert data["coherence"]["band"] == "octave"
@@ -92,7 +100,11 @@ def test_synth_then_roughness_and_iri(tmp_path: Path, monkeypatch: pytest.Monkey
     code, out, _ = run("iri", str(road), "--segment", "500", "--json")
     assert code == 0
     data = json.loads(out)
-    assert len(data["segments"]) == 3 and len(data["mean"]) == 2  # 1999.95 m after smoothing
+    # 1999.95 m after the 2-sample smoothing (round(0.25 / 0.1)): 3 complete segments from
+    # 0.05 m and the partial 1500.05-1999.95 m
+    assert [s["partial"] for s in data["segments"]] == [False, False, False, True]
+    assert data["segments"][-1]["end"] == pytest.approx(1999.95)
+    assert len(data["mean"]) == 2
 
 
 def test_synth_gd0_and_waviness(tmp_path: Path) -> None:
@@ -167,9 +179,102 @@ def test_roughness_of_a_surface_too_short_for_iri() -> None:
     r = CliRunner().invoke(main, ["roughness", str(path)])
     assert r.exit_code == 0, r.stderr
     assert "IRI n/a" in r.stdout and "11 m" in r.stdout
-    assert "ISO 8608 class" in r.stdout and "coherence" in r.stdout
+    # issue 12: it was "class H left, F right", from a fit over 0.32-2.5 cycles/m
+    # extrapolated to n_0 = 0.1 cycles/m
+    assert r.stdout.count("ISO 8608 not classifiable") == 2 and "coherence" in r.stdout
+    assert "extrapolated (record too short)" in r.stdout
     r = CliRunner().invoke(main, ["roughness", str(path), "--json"])
     data = json.loads(r.stdout)
     assert data["iri_m_per_km"] == [None, None] and data["coherence"] is not None
+    assert data["iso8608_class"] == [None, None]
+    assert data["iso8608_quality"] == ["not classifiable"] * 2
+    lo, hi = data["fit_band_cycles_per_m"]
+    assert lo > 0.1 and hi / lo < 10
     # measured left/right differ: not the one-segment artefact gamma^2 = 1 everywhere
     assert min(data["coherence"]["coherence"]) < 0.9
+
+
+def _strict_json(text: str) -> object:
+    def refuse(name: str) -> None:
+        raise AssertionError(f"{name} in JSON")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+@pytest.mark.parametrize("course", ["detrended_rms_course_1in.crg", "detrended_rms_course_4in.crg"])
+def test_rough_courses_are_not_classifiable(course: str) -> None:
+    """Issue 12: "class C" at IRI 19-61 m/km with w = 0.5-1.0 was not an honest answer."""
+    from pitchroll.data import bundled_profile as data_path
+
+    code, out, err = run("roughness", str(data_path(course)), "--json")
+    assert code == 0, err
+    data = _strict_json(out)
+    assert isinstance(data, dict)
+    assert data["iso8608_class"] == [None, None]
+    assert all(abs(w - 2) > 0.5 for w in data["waviness"])
+    assert all("|w - 2| > 0.5" in reasons for reasons in data["iso8608_reasons"])
+    code, out, _ = run("roughness", str(data_path(course)))
+    assert code == 0 and out.count("not classifiable") == 2
+
+
+@needs_profile
+def test_roughness_number_format() -> None:
+    """``1.335e+05e-6 m^3`` was printed for 0.1335 m^3: each G_d(n_0) is one number and a unit."""
+    import re
+
+    from conftest import real_file
+
+    for path in (PROFILE_1, real_file("opencrg-belgian-block", "belgian_block.crg")):
+        code, out, _ = run("roughness", str(path))
+        assert code == 0
+        assert re.search(r"e[+-]?\d+e-", out) is None
+        values = re.findall(r"G_d\(n_0\) (\S+) m\^3", out)
+        assert values and all(float(v) > 0 for v in values)
+    code, out, _ = run("roughness", str(PROFILE_1))
+    assert "class B (G_d(n_0) 5.061e-05 m^3, w 2.44" in out  # michalsorel: a class, and its fit
+
+
+@pytest.mark.parametrize("tracks", [1, 2])
+def test_roughness_json_of_a_constant_road(tmp_path: Path, tracks: int) -> None:
+    """Issue 14: a constant-offset road gave NaN (a traceback with --json)."""
+    road = tmp_path / "flat.csv"
+    road.write_text("".join(f"{0.1 * i:.1f}" + ",0.05" * tracks + "\n" for i in range(2001)))
+    code, out, err = run("roughness", str(road), "--json")
+    assert code == 0, err
+    data = _strict_json(out)
+    assert isinstance(data, dict)
+    assert data["iri_m_per_km"] == [0.0] * tracks and data["psr"] == [5.0] * tracks
+    assert data["iso8608_quality"] == ["flat"] * tracks
+    assert data["iso8608_class"] == [None] * tracks and data["gd_n0_m3"] == [0.0] * tracks
+    assert data["coherence"] is None
+    code, out, _ = run("roughness", str(road))
+    assert code == 0 and "flat" in out and "nan" not in out.lower()
+
+
+@needs_profile
+def test_iri_without_segment_is_the_whole_profile() -> None:
+    code, out, _ = run("iri", str(PROFILE_1), "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert len(data["segments"]) == 1 and data["segments"][0]["partial"] is False
+    assert (data["segments"][0]["start"], data["segments"][0]["end"]) == (478.0, 1022.0)
+    assert data["mean"] == data["segments"][0]["iri"]
+
+
+@pytest.mark.parametrize("segment", ["1e-9", "1e-300", "0.1"])
+def test_iri_segment_shorter_than_spacing(tmp_path: Path, segment: str) -> None:
+    """Issue 14: 1e-9 asked for 1.45 TiB, 1e-300 raised a plain ValueError."""
+    road = tmp_path / "flat.csv"
+    road.write_text("".join(f"{0.25 * i},0\n" for i in range(200)))
+    code, _, err = run("iri", str(road), "--segment", segment)
+    assert_one_line_error(code, err, "--segment", "spacing 0.25 m", ">= 0.25 m")
+
+
+@pytest.mark.parametrize(
+    ("length", "dx"), [("1e8", "1e-4"), ("100", "1e-9"), ("1e8", "1e-300"), ("1e300", "1e-300")]
+)
+def test_synth_too_many_samples(tmp_path: Path, length: str, dx: str) -> None:
+    out = tmp_path / "r.csv"
+    code, _, err = run("synth", "--class", "C", "--length", length, "--dx", dx, "--out", str(out))
+    assert_one_line_error(code, err, "--length", "--dx", "limit is 16777216 samples per track")
+    assert not out.exists()

@@ -260,3 +260,174 @@ def test_psd_parseval_white_noise() -> None:
 def test_coherence_needs_two_tracks() -> None:
     with pytest.raises(ProfileError, match="two tracks"):
         rg.coherence(RoadProfile(np.zeros(100), 0.1))
+
+
+# ------------------------------------------------------- IRI: partial segment, no scipy
+@needs_profile
+def test_iri_partial_segment_against_the_published_table(profile_1: RoadProfile) -> None:
+    """The partial segments are tied to the published 20 m values: the 100 m run's partial
+    978.5-1022 m holds the published segments 25 and 26 (80 samples each) and the 20 m run's
+    partial 1018.5-1022 m (14 samples), so its IRI is their sample-weighted mean."""
+    p20 = rg.iri(profile_1, 20.0, start_m=478.5)
+    p100 = rg.iri(profile_1, 100.0, start_m=478.5)
+    assert p100.start_m[-1] == 978.5 and p100.end_m[-1] == pytest.approx(1022.0)
+    assert p100.length_m[-1] == pytest.approx(43.5)
+    published = 80 * REFERENCE_20M[25] + 80 * REFERENCE_20M[26]
+    expected = (published + 14 * p20.iri_m_per_km[0, -1]) / 174
+    assert p100.iri_m_per_km[0, -1] == pytest.approx(expected, abs=TOL)
+    # it holds the isolated spike at 1021 m: much rougher than the rest (7.3 m/km)
+    assert p20.iri_m_per_km[0, -1] > 6.0
+
+
+def test_iri_segments_add_up_to_the_whole() -> None:
+    """Every sample lies in exactly one reported segment: their sample-weighted mean (the
+    partial one included) is the IRI of the whole profile as one segment."""
+    rng = np.random.default_rng(3)
+    road = RoadProfile(np.cumsum(rng.normal(0, 5e-4, (2, 3001)), axis=1), 0.25)  # 750 m
+    whole = rg.iri(road)
+    assert whole.start_m.size == 1 and not whole.partial[0]
+    for segment in (13.7, 100.0, 299.0):
+        parts = rg.iri(road, segment)
+        assert parts.partial[-1] and not parts.partial[:-1].any()
+        weights = parts.samples
+        assert weights.sum() == whole.samples[0] == 3000
+        total = (parts.iri_m_per_km * weights).sum(axis=1) / weights.sum()
+        np.testing.assert_allclose(total, whole.iri_m_per_km[:, 0], rtol=1e-9)
+        complete = parts.iri_m_per_km[:, :-1]
+        np.testing.assert_allclose(parts.mean_m_per_km, complete.mean(axis=1))
+    exact = rg.iri(road, 50.0)  # the profile ends on a segment end: nothing partial
+    assert not exact.partial.any() and exact.start_m.size == 15
+
+
+@pytest.mark.parametrize("segment", [1e-9, 1e-300, 0.05])
+def test_iri_segment_shorter_than_spacing(segment: float) -> None:
+    road = RoadProfile(np.zeros(2001), 0.25)
+    with pytest.raises(OptionError, match="shorter than the spacing 0.25 m"):
+        rg.iri(road, segment)
+
+
+@pytest.mark.parametrize("dx", [1e-3, 0.05, 0.25, 1.0])
+def test_expm_matches_scipy(dx: float) -> None:
+    st, pr = rg.golden_car_transition(dx)
+    a, b = rg.golden_car_state_space()
+    reference = expm(a * dx / rg.GOLDEN_CAR.speed)
+    # two roundings-limited methods (Taylor 24 with 2^s squarings, Pade 13): relative to
+    # the matrix's size [1e-12]
+    np.testing.assert_allclose(st, reference, rtol=0, atol=1e-12 * np.abs(reference).max())
+    pr_reference = np.linalg.solve(a, (reference - np.eye(4)) @ b)
+    np.testing.assert_allclose(pr, pr_reference, rtol=0, atol=1e-10 * np.abs(pr_reference).max())
+
+
+@pytest.mark.parametrize("n_steps", [1, 63, 64, 65, 4097, 64**2 * 3 + 5])
+def test_linear_recursion_equals_the_loop(n_steps: int) -> None:
+    """Blocked evaluation against one Python step per sample, inputs of 1 and 3 channels."""
+    rng = np.random.default_rng(n_steps)
+    q, _ = np.linalg.qr(rng.normal(size=(4, 4)))
+    a = q @ np.diag([0.99, -0.95, 0.7, 0.3]) @ q.T  # stable, non-normal enough
+    for p in (1, 3):
+        b, c = rng.normal(size=(4, p)), rng.normal(size=(2, 4))
+        u, x0 = rng.normal(size=(n_steps, p)), rng.normal(size=4)
+        expected = np.empty((n_steps, 2))
+        x = x0.copy()
+        for i in range(n_steps):
+            x = a @ x + b @ u[i]
+            expected[i] = c @ x
+        got = rg.linear_recursion(a, b, c, u, x0)
+        np.testing.assert_allclose(got, expected, rtol=1e-10, atol=1e-10 * np.abs(expected).max())
+
+
+def test_iri_does_not_import_scipy_signal() -> None:
+    """Issue 12: ``iri`` spent 1.7 s importing scipy.signal for one filter."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, numpy as np\n"
+        "from pitchroll.profile import RoadProfile\n"
+        "from pitchroll.roughness import iri\n"
+        "iri(RoadProfile(np.cumsum(np.full(2000, 1e-4)), 0.25), 100.0)\n"
+        "print(sorted(m for m in sys.modules if m.startswith('scipy.')))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "scipy.signal" not in out.stdout and "scipy.linalg" not in out.stdout, out.stdout
+
+
+# ------------------------------------------------------------ ISO 8608 fit quality
+def _power_law(w: float, gd0: float = 1e-4, *, step: float = 1.0) -> rg.PSDResult:
+    """An exact power law over 0.002-5 cycles/m (a 500 m segment), optionally multiplied
+    by `step` above 0.3 cycles/m (a broken line)."""
+    n = np.arange(1, 5001) / 500.0
+    g = rg.iso8608_psd(n, gd0, w) * np.where(n > 0.3, step, 1.0)
+    return rg.PSDResult(n, g[None, :], 500.0, ("left",))
+
+
+@pytest.mark.parametrize(("w", "quality"), [(2.0, "ok"), (1.55, "ok"), (2.45, "ok"),
+                                             (1.45, "not classifiable"),
+                                             (2.55, "not classifiable"),
+                                             (1.0, "not classifiable")])  # fmt: skip
+def test_waviness_rule_on_exact_power_laws(w: float, quality: str) -> None:
+    fit = rg.iso8608_fit(_power_law(w))
+    assert fit.waviness[0] == pytest.approx(w, abs=0.02)
+    assert fit.residual_dex[0] < 0.02  # a straight line: no scatter
+    assert fit.quality == (quality,)
+    if quality == "ok":
+        assert fit.iso_class == ("B",) and fit.reasons == ((),)
+    else:
+        assert fit.iso_class == (None,) and fit.reasons == (("|w - 2| > 0.5",),)
+        assert fit.nominal_class == ("B",)  # the level alone, for information
+        assert "not classifiable" in fit.describe(0) and "|w - 2| > 0.5" in fit.label(0)
+
+
+def test_broken_line_is_not_classifiable_for_its_scatter() -> None:
+    fit = rg.iso8608_fit(_power_law(2.0, step=30.0))  # a factor 30 jump at 0.3 cycles/m
+    assert fit.residual_dex[0] > rg.ISO8608_MAX_RESIDUAL_DEX
+    assert any(r.startswith("scatter > 0.30") for r in fit.reasons[0])
+    assert fit.iso_class == (None,)
+
+
+def test_fit_band_is_narrowed_to_the_usable_range() -> None:
+    spectrum = _power_law(2.0)
+    fit = rg.iso8608_fit(spectrum, band_cycles_per_m=(1e-4, 100.0))
+    assert fit.usable_band_cycles_per_m == pytest.approx((3.0 / 500.0, 0.8 * 10.0))
+    assert fit.band_cycles_per_m[0] >= 3.0 / 500.0 and fit.band_cycles_per_m[1] <= 8.0
+    narrow = rg.iso8608_fit(spectrum, band_cycles_per_m=(0.3, 2.0))
+    assert narrow.quality == ("not classifiable",)
+    assert narrow.reasons[0] == (
+        "fit band < 1 decade",
+        "n_0 outside the fit band: G_d(n_0) extrapolated (record too short)",
+    )
+    with pytest.raises(OptionError, match="0 < low < high"):
+        rg.iso8608_fit(spectrum, band_cycles_per_m=(2.0, 1.0))
+
+
+@pytest.mark.parametrize(
+    "elevation",
+    [np.zeros(2001), np.full(2001, 583.25), 0.002 * np.arange(2001.0)],
+    ids=["zero", "constant", "linear"],
+)
+def test_flat_tracks(elevation: np.ndarray) -> None:
+    import json
+
+    road = RoadProfile(np.vstack([elevation, elevation]), 0.1, track_names=("left", "right"))
+    fit = rg.iso8608_fit(rg.psd(road))
+    assert fit.quality == ("flat", "flat") and fit.iso_class == (None, None)
+    np.testing.assert_array_equal(fit.gd_n0_m3, 0.0)
+    assert np.isnan(fit.waviness).all()
+    json.dumps(fit.as_dict(), allow_nan=False)  # no NaN reaches JSON
+    assert "smoother than class A" in fit.describe(0)
+    coh = rg.coherence(road)  # 0 / 0: NaN, without a numpy warning (warnings are errors)
+    assert coh.coherence.shape == coh.n_cycles_per_m.shape
+
+
+def test_iso_fit_of_real_surfaces() -> None:
+    from conftest import real_file
+
+    belgian = read_profile(real_file("opencrg-belgian-block", "belgian_block.crg"))
+    fit = rg.iso8608_fit(rg.psd(belgian))
+    assert fit.iso_class == (None, None)  # was "H left, F right"
+    for reasons in fit.reasons:
+        assert "fit band < 1 decade" in reasons
+        assert "n_0 outside the fit band: G_d(n_0) extrapolated (record too short)" in reasons
+    course = read_profile(real_file("chrono-krc-rms-courses", "detrended_rms_course_2in.crg"))
+    fit = rg.iso8608_fit(rg.psd(course))
+    assert fit.iso_class == (None, None) and "|w - 2| > 0.5" in fit.reasons[0]

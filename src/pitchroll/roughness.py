@@ -105,17 +105,18 @@ def golden_car_state_space(car: GoldenCar = GOLDEN_CAR) -> tuple[NDArray[np.floa
 def _expm(m: NDArray[np.float64]) -> NDArray[np.float64]:
     """Matrix exponential by scaling and squaring a Taylor series (small dense matrices).
 
-    ``exp(M) = (T(M / 2^s))^(2^s)`` with ``T`` the Taylor polynomial of degree 18 and
-    ``s`` chosen so that ``||M / 2^s||_1 <= 1/4``; the truncation error is below
-    ``(1/4)^19 / 19! ~ 1e-28``, far under rounding. numpy only, so that the IRI does
-    not pay the import of scipy (checked against ``scipy.linalg.expm`` in the tests).
+    ``exp(M) = (T(M / 2^s))^(2^s)`` with ``T`` the Taylor polynomial of degree 24 and
+    ``s`` chosen so that ``||M / 2^s||_1 <= 1``; the truncation error is below
+    ``1 / 25! ~ 6e-26``, far under rounding, and the s squarings cost about
+    ``2^s`` roundings (s = 6 at the golden car's 0.25 m). numpy only, so that the IRI
+    does not pay the import of scipy (checked against ``scipy.linalg.expm`` in the tests).
     """
     norm = float(np.abs(m).sum(axis=0).max())
-    s = max(0, math.ceil(math.log2(norm / 0.25))) if norm > 0.25 else 0
+    s = max(0, math.ceil(math.log2(norm))) if norm > 1.0 else 0
     a = m / 2.0**s
     term = np.eye(m.shape[0])
     total = term.copy()
-    for k in range(1, 19):
+    for k in range(1, 25):
         term = term @ a / k
         total = total + term
     for _ in range(s):
@@ -239,6 +240,8 @@ class IRIResult:
     partial : ndarray of bool, shape (n_segments,)
         True for the last segment when it is shorter than the others (what is left
         after the last complete one); it is left out of the means.
+    samples : ndarray of int, shape (n_segments,)
+        Number of samples (of the rectified slope) averaged in each segment.
     """
 
     start_m: NDArray[np.float64]
@@ -248,6 +251,7 @@ class IRIResult:
     convention: str
     moving_average_samples: int
     partial: NDArray[np.bool_]
+    samples: NDArray[np.int64]
 
     @property
     def length_m(self) -> NDArray[np.float64]:
@@ -282,6 +286,7 @@ class IRIResult:
                     "end": float(b),
                     "length": float(b - a),
                     "partial": bool(p),
+                    "samples": int(self.samples[j]),
                     "iri": [float(v) for v in self.iri_m_per_km[:, j]],
                     "mri": float(self.mri_m_per_km[j]),
                 }
@@ -437,6 +442,7 @@ def iri(
         convention=convention,
         moving_average_samples=k,
         partial=partial,
+        samples=counts.astype(np.int64),
     )
 
 

@@ -50,6 +50,9 @@ def baseline_solve(road, vehicle, betas, speed, boundary):  # type: ignore[no-un
     z = np.fft.rfft(tracks, axis=-1)
     n = tracks.shape[1]
     kappa = 2 * np.pi * np.arange(z.shape[1]) / (n * road.dx_m)
+    # the tire footprint, written out here: a moving average of length L is sin(x) / x,
+    # x = kappa L / 2, on the spectrum (numpy's sinc is sin(pi u) / (pi u))
+    z = z * np.sinc(kappa * vehicle.tire_footprint[0] / (2 * np.pi))
     omega = kappa * speed
     w = np.full(omega.shape, 2.0) / n**2
     w[0] = 0.0

@@ -85,12 +85,14 @@ CONNECT_TIMEOUT_S = 10.0
 #: Columns of the results table, in order.
 RESULT_COLUMNS = (
     "profile", "contact", "dlc", "rdf_std", "static_load", "force_std",
-    "iri_left", "iri_right", "length_m",
+    "iri_left", "iri_right", "length_m", "lift_off_fraction", "footprint_m", "bandwidth_hz",
+    "band_limited",
 )
 #: Units of the result columns.
 RESULT_UNITS = {
     "dlc": "-", "rdf_std": "N/s", "static_load": "N", "force_std": "N",
-    "iri_left": "m/km", "iri_right": "m/km", "length_m": "m",
+    "iri_left": "m/km", "iri_right": "m/km", "length_m": "m", "lift_off_fraction": "-",
+    "footprint_m": "m", "bandwidth_hz": "Hz", "band_limited": "-",
 }
 ERROR_COLUMNS = ("profile", "error")
 RUN_FILE = "run.json"
@@ -317,10 +319,13 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
             path, units=params.units, crg_offsets_m=params.crg_offsets_m,
             spikes=params.spikes, envelope_m=params.envelope_m,
         )
-    result = analyze(
-        profile, params.vehicle, params.model, params.speed_m_s,
-        spacing_m=params.spacing_m, boundary=params.boundary, histories=False,
-    )
+    with warnings.catch_warnings():  # recorded in the row (lift-off, band) instead
+        warnings.simplefilter("ignore")
+        result = analyze(
+            profile, params.vehicle, params.model, params.speed_m_s,
+            spacing_m=params.spacing_m, boundary=params.boundary, histories=False,
+        )
+    lift = result.lift_off_fraction
     iri_left, iri_right = whole_profile_iri(profile)
     return [
         {
@@ -333,6 +338,10 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
             "iri_left": iri_left,
             "iri_right": iri_right,
             "length_m": float(profile.length_m),
+            "lift_off_fraction": float(lift[i]) if lift is not None else math.nan,
+            "footprint_m": float(result.footprint_m[i]),
+            "bandwidth_hz": float(result.bandwidth_hz),
+            "band_limited": int(result.band_limited),
         }
         for i in range(result.n_contacts)
     ]
@@ -701,11 +710,16 @@ def _collect_half_made_clients() -> None:
 
 
 def check_timeout(timeout_s: Any, option: str = "--timeout") -> float:
-    """A timeout [s]: a finite number > 0 (NaN, infinity and text are refused)."""
-    try:
+    """A timeout [s]: a finite number > 0 (NaN, infinity, ``1_0``, non-ASCII digits and other
+    text are refused)."""
+    import re
+
+    value = math.nan
+    if isinstance(timeout_s, str):
+        if re.fullmatch(r"\s*[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\s*", timeout_s, re.ASCII):
+            value = float(timeout_s)
+    elif isinstance(timeout_s, (int, float)):
         value = float(timeout_s)
-    except (TypeError, ValueError):
-        value = math.nan
     if isinstance(timeout_s, bool) or not (math.isfinite(value) and value > 0):
         raise OptionError(f"{option} must be a finite number of seconds > 0, got {timeout_s!r}")
     return value
@@ -813,7 +827,10 @@ def _quiet_distributed() -> Iterator[None]:
     workers' tracebacks after Ctrl-C, are replaced by pitchroll's one line."""
     import logging
 
-    loggers = [logging.getLogger(name) for name in ("distributed", "tornado", "asyncio")]
+    names = ["distributed", "tornado", "asyncio"]
+    names += [n for n in list(logging.root.manager.loggerDict)
+              if n.startswith(("distributed.", "tornado."))]  # they set their own levels
+    loggers = [logging.getLogger(name) for name in names]
     levels = [lg.level for lg in loggers]
     for lg in loggers:
         lg.setLevel(logging.CRITICAL + 1)
@@ -857,40 +874,46 @@ def open_client(
         Both given, a bad worker count, a bad or unreachable address, a scheduler
         without workers.
     """
+    timeout_s = check_timeout(timeout_s)
+    with _quiet_distributed():
+        yield from _open_client(workers, scheduler, timeout_s)
+
+
+def _open_client(
+    workers: int | None, scheduler: str | None, timeout_s: float
+) -> Iterator[Client]:
     import logging
 
     import dask
     from distributed import Client, LocalCluster
 
-    timeout_s = check_timeout(timeout_s)
     if scheduler is not None:
         if workers is not None:
             raise OptionError("--workers applies to the embedded cluster, not to --scheduler")
         address = check_scheduler_address(scheduler)
         start = time.monotonic()
         probe_scheduler(address, timeout_s)
-        with _quiet_distributed():
+        try:
+            remaining = max(timeout_s - (time.monotonic() - start), 1.0)
+            client = Client(address, timeout=remaining, set_as_default=False)
+        except (OSError, ValueError, TimeoutError) as exc:
+            _collect_half_made_clients()
+            raise OptionError(
+                f"--scheduler {shown(address)}: could not connect within {timeout_s:g} s "
+                f"({error_text(exc)})"
+            ) from None
+        try:
             try:
-                remaining = max(timeout_s - (time.monotonic() - start), 1.0)
-                client = Client(address, timeout=remaining, set_as_default=False)
-            except (OSError, ValueError, TimeoutError) as exc:
-                _collect_half_made_clients()
+                client.wait_for_workers(1, timeout=timeout_s)
+            except (TimeoutError, OSError):
                 raise OptionError(
-                    f"--scheduler {shown(address)}: could not connect within {timeout_s:g} s "
-                    f"({error_text(exc)})"
+                    f"--scheduler {shown(address)}: the scheduler has no workers (waited "
+                    f"{timeout_s:g} s); start some with `dask worker {address}`"
                 ) from None
-            try:
-                try:
-                    client.wait_for_workers(1, timeout=timeout_s)
-                except (TimeoutError, OSError):
-                    raise OptionError(
-                        f"--scheduler {shown(address)}: the scheduler has no workers (waited "
-                        f"{timeout_s:g} s); start some with `dask worker {address}`"
-                    ) from None
-                yield client
-            finally:
-                with contextlib.suppress(Exception):
-                    client.close(timeout=timeout_s)
+            yield client
+        finally:
+            with contextlib.suppress(Exception):
+                client.close(timeout=timeout_s)
         return
     n = (os.cpu_count() or 1) if workers is None else workers
     if not (isinstance(n, int) and n >= 1):
@@ -920,11 +943,9 @@ def open_client(
                     client.run(_ignore_sigint)
                 yield client
             finally:
-                with _quiet_distributed():
-                    client.close()
+                client.close()
         finally:
-            with _quiet_distributed():
-                cluster.close()
+            cluster.close()
 
 
 #: Below this many files to analyse, a batch runs in this process: starting the embedded
@@ -1113,8 +1134,8 @@ class _Watchdog:
 
     def lost_error(self) -> BatchError:
         return BatchError(
-            f"the batch stopped: lost the scheduler (no connection for {self.timeout_s:g} s); "
-            "finished files are kept, rerun the same command to resume"
+            "the batch stopped: lost the connection to the scheduler; finished files are "
+            "kept, rerun the same command to resume"
         )
 
 

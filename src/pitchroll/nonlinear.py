@@ -259,8 +259,9 @@ def vehicle_system(vehicle: Vehicle, model: str) -> ContactSystem:
 
 # ---------------------------------------------------------------------------- compiled loop
 @njit(cache=True)
-def _forces(q, v, AK, AC, P, G, kt, ct, W, z, zd, m, f, a):
-    """Total tire forces f (contact law) and accelerations a at fine-grid index m."""
+def _forces(q, v, AK, AC, P, G, kt, ct, W, z, zd, f, a, x):
+    """Would-be tire forces x, total forces f = max(0, x) (the contact law) and the
+    accelerations a of Eq N1, for the state (q, v) and the road z, zd under each tire."""
     n = q.size
     nc = W.size
     for j in range(nc):
@@ -269,8 +270,8 @@ def _forces(q, v, AK, AC, P, G, kt, ct, W, z, zd, m, f, a):
         for i in range(n):
             y += G[j, i] * q[i]
             yd += G[j, i] * v[i]
-        x = W[j] + kt[j] * (z[m, j] - y) + ct[j] * (zd[m, j] - yd)
-        f[j] = x if x > 0.0 else 0.0
+        x[j] = W[j] + kt[j] * (z[j] - y) + ct[j] * (zd[j] - yd)
+        f[j] = x[j] if x[j] > 0.0 else 0.0
     for i in range(n):
         s = 0.0
         for k in range(n):
@@ -281,11 +282,64 @@ def _forces(q, v, AK, AC, P, G, kt, ct, W, z, zd, m, f, a):
 
 
 @njit(cache=True)
+def _rk4(q, v, AK, AC, P, G, kt, ct, W, z0, zd0, z1, zd1, z2, zd2, dt, k1, wk, f, x):
+    """One classical RK4 step of length dt from (q, v), whose acceleration k1 is given, with
+    the road z0/zd0 at its start, z1/zd1 at its middle, z2/zd2 at its end; in place."""
+    n = q.size
+    qs, vs, k2, k3, k4, v2, v3 = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5], wk[6]
+    half = 0.5 * dt
+    for i in range(n):
+        qs[i] = q[i] + half * v[i]
+        vs[i] = v[i] + half * k1[i]
+        v2[i] = vs[i]
+    _forces(qs, vs, AK, AC, P, G, kt, ct, W, z1, zd1, f, k2, x)
+    for i in range(n):
+        qs[i] = q[i] + half * v2[i]
+        vs[i] = v[i] + half * k2[i]
+        v3[i] = vs[i]
+    _forces(qs, vs, AK, AC, P, G, kt, ct, W, z1, zd1, f, k3, x)
+    for i in range(n):
+        qs[i] = q[i] + dt * v3[i]
+        vs[i] = v[i] + dt * k3[i]
+    _forces(qs, vs, AK, AC, P, G, kt, ct, W, z2, zd2, f, k4, x)
+    sixth = dt / 6.0
+    for i in range(n):
+        q[i] += sixth * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + vs[i])
+        v[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@njit(cache=True)
+def _hermite(z0, z1, z2, d0, d1, d2, h, t, out, dout):
+    """The quintic through the road's values z and slopes d at 0, h/2 and h, and its slope,
+    evaluated at t (Newton form on the doubled nodes 0, 0, h/2, h/2, h, h), per contact."""
+    nodes = np.array([0.0, 0.0, 0.5 * h, 0.5 * h, h, h])
+    for j in range(z0.size):
+        c = np.array([z0[j], z0[j], z1[j], z1[j], z2[j], z2[j]])
+        slope = (d0[j], d1[j], d2[j])
+        for order in range(1, 6):
+            for i in range(5, order - 1, -1):
+                span = nodes[i] - nodes[i - order]
+                if span == 0.0:
+                    c[i] = slope[i // 2]
+                else:
+                    c[i] = (c[i] - c[i - 1]) / span
+        value = c[5]
+        deriv = 0.0
+        for i in range(4, -1, -1):
+            deriv = deriv * (t - nodes[i]) + value
+            value = value * (t - nodes[i]) + c[i]
+        out[j] = value
+        dout[j] = deriv
+
+
+@njit(cache=True)
 def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, substeps,
-           h_sub, force, rate, q_out, v_out):
+           h_sub, force, rate, q_out, v_out, split):
     """Drive `n_run` samples from sample `start` (wrapping around the period), RK4 with
     `substeps` steps per sample; record total force and rate (and states when q_out has
-    columns) at every sample from the `n_skip`-th on. q and v are updated in place."""
+    columns) at every sample from the `n_skip`-th on. q and v are updated in place.
+    With `split`, a step in which a tire leaves or touches the road is redone as two
+    steps meeting where its would-be force crosses zero (module docstring)."""
     n = q.size
     nc = W.size
     n_fine = z.shape[0]
@@ -293,17 +347,23 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
     per_sample = 2 * substeps
     record_states = q_out.shape[1] > 0
     f = np.empty(nc)
+    x = np.empty(nc)
+    x0 = np.empty(nc)
+    fs = np.empty(nc)
+    xs = np.empty(nc)
     k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    qs = np.empty(n)
-    vs = np.empty(n)
-    v2 = np.empty(n)
-    v3 = np.empty(n)
-    v4 = np.empty(n)
-    half = 0.5 * h_sub
-    sixth = h_sub / 6.0
+    k1_0 = np.empty(n)
+    q0 = np.empty(n)
+    v0 = np.empty(n)
+    wk = np.empty((7, n))
+    za = np.empty(nc)
+    zda = np.empty(nc)
+    zb = np.empty(nc)
+    zdb = np.empty(nc)
+    zc = np.empty(nc)
+    zdc = np.empty(nc)
+    m_first = (start % n_period) * per_sample
+    _forces(q, v, AK, AC, P, G, kt, ct, W, z[m_first], zd[m_first], f, k1, x)
     for r in range(n_run):
         s = (start + r) % n_period
         base = s * per_sample
@@ -313,7 +373,7 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
             m2 = m0 + 2
             if m2 >= n_fine:
                 m2 -= n_fine
-            _forces(q, v, AK, AC, P, G, kt, ct, W, z, zd, m0, f, k1)
+            # (f, k1, x) hold the evaluation at (q, v) and the road at m0
             if sub == 0 and r >= n_skip:
                 col = r - n_skip
                 for j in range(nc):
@@ -332,26 +392,40 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
                         q_out[i, col] = q[i]
                         v_out[i, col] = v[i]
             for i in range(n):
-                qs[i] = q[i] + half * v[i]
-                vs[i] = v[i] + half * k1[i]
+                q0[i] = q[i]
+                v0[i] = v[i]
+                k1_0[i] = k1[i]
+            for j in range(nc):
+                x0[j] = x[j]
+            _rk4(q, v, AK, AC, P, G, kt, ct, W, z[m0], zd[m0], z[m1], zd[m1], z[m2], zd[m2],
+                 h_sub, k1, wk, fs, xs)
+            _forces(q, v, AK, AC, P, G, kt, ct, W, z[m2], zd[m2], f, k1, x)
+            if not split:
+                continue
+            tau = h_sub
+            for j in range(nc):
+                if (x0[j] > 0.0) != (x[j] > 0.0):
+                    t = h_sub * x0[j] / (x0[j] - x[j])  # the crossing, linearly
+                    if t < tau:
+                        tau = t
+            if tau >= h_sub:
+                continue
+            tau = min(max(tau, 1e-3 * h_sub), (1.0 - 1e-3) * h_sub)
             for i in range(n):
-                v2[i] = vs[i]
-            _forces(qs, vs, AK, AC, P, G, kt, ct, W, z, zd, m1, f, k2)
-            for i in range(n):
-                qs[i] = q[i] + half * v2[i]
-                vs[i] = v[i] + half * k2[i]
-            for i in range(n):
-                v3[i] = vs[i]
-            _forces(qs, vs, AK, AC, P, G, kt, ct, W, z, zd, m1, f, k3)
-            for i in range(n):
-                qs[i] = q[i] + h_sub * v3[i]
-                vs[i] = v[i] + h_sub * k3[i]
-            for i in range(n):
-                v4[i] = vs[i]
-            _forces(qs, vs, AK, AC, P, G, kt, ct, W, z, zd, m2, f, k4)
-            for i in range(n):
-                q[i] += sixth * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
-                v[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                q[i] = q0[i]
+                v[i] = v0[i]
+            # first piece: 0 .. tau
+            _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, 0.5 * tau, za, zda)
+            _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, tau, zb, zdb)
+            _rk4(q, v, AK, AC, P, G, kt, ct, W, z[m0], zd[m0], za, zda, zb, zdb, tau, k1_0,
+                 wk, fs, xs)
+            # second piece: tau .. h_sub
+            _forces(q, v, AK, AC, P, G, kt, ct, W, zb, zdb, fs, k1, xs)
+            _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, 0.5 * (tau + h_sub),
+                     zc, zdc)
+            _rk4(q, v, AK, AC, P, G, kt, ct, W, zb, zdb, zc, zdc, z[m2], zd[m2], h_sub - tau,
+                 k1, wk, fs, xs)
+            _forces(q, v, AK, AC, P, G, kt, ct, W, z[m2], zd[m2], f, k1, x)
 
 
 # ---------------------------------------------------------------------------- road input
@@ -508,6 +582,7 @@ def solve(
     first_sample: int = 0,
     substeps: int | None = None,
     record_states: bool = False,
+    split: bool = True,
 ) -> Solution:
     """Drive a :class:`ContactSystem` over a road with the no-tension contact law.
 
@@ -538,6 +613,9 @@ def solve(
         RK4 steps per sample (default :func:`substeps_for`).
     record_states : bool
         Keep q and q' at the samples.
+    split : bool
+        Split the steps in which a tire leaves or touches the road at the crossing
+        (default; False only to measure what the splitting buys).
     """
     z = np.atleast_2d(np.asarray(tracks_m, dtype=float))
     n = z.shape[1]
@@ -581,7 +659,7 @@ def solve(
         v_out = np.empty((ndof, n_states)) if n_states else no_states
         _drive(q, v, AK, AC, P, G, kt, ct, W, road.z_m, road.dz_m_per_s, road.ddz_m_per_s2,
                int(start), int(n_run), int(n_skip), int(s_count), float(h_sub), force, rate,
-               q_out, v_out)
+               q_out, v_out, bool(split))
         return force, rate, q_out, v_out
 
     periods = 0

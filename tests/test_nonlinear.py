@@ -99,7 +99,7 @@ def test_inputs_are_the_footprint_filtered_tracks() -> None:
 
 def test_converges_in_its_step_with_lift_off(rough_road) -> None:  # type: ignore[no-untyped-def]
     """Wheels in the air ~23 % of the time: halving the step (the default 2 RK4 steps per
-    sample, then 4, 8) changes DLC by < 1e-4 (measured 1.6e-5, then 3e-6), and the
+    sample, then 4, 8) changes DLC by < 1e-4 (measured 7e-7, then 6e-8), and the
     result differs from the linear one, whose wheels pull on the road."""
     dlc = []
     for substeps in (2, 4, 8):

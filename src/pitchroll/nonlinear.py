@@ -41,14 +41,19 @@ S substeps per sample) on the first-order form of (N1), compiled with numba
 (``@njit(cache=True)``), one call per pass over the road (no Python loop over time steps).
 Why RK4: the contact law is continuous but has a kink, so implicit schemes would need a
 nonlinear (piecewise-linear) solve per step for no gain in order; the system is not
-stiff (the largest eigenvalue |lambda| of the model with its tires on is a few hundred
-1/s), so an explicit scheme is stable at the steps accuracy asks for anyway. S is the
-least integer with ``|lambda|_max h / S <= SUBSTEP_THETA`` (:data:`SUBSTEP_THETA`):
+stiff (the largest eigenvalue |lambda| of the model with its tires on is 77 1/s for the
+seed truck, its wheel hop), so an explicit scheme is stable at the steps accuracy asks
+for anyway. S is the least integer with ``|lambda|_max h / S <= SUBSTEP_THETA`` (:data:`SUBSTEP_THETA`):
 RK4's relative error per cycle of a mode is about (|lambda| h)^4 / 120, below 1e-6
 there. RK4 needs the road at the step's start, middle and end: the sub-grid holds 2 S
-points per sample. Across a kink (lift-off or touch-down inside a step) RK4's local
-error drops to O(h^3); the step convergence is tested (halving the step changes DLC by
-less than 1e-4).
+points per sample. Lift-off and touch-down put a kink into the force (F is continuous,
+dF/dt jumps), across which RK4 would fall to about second order; so a step in which a
+tire's would-be force changes sign is redone as two RK4 steps that meet where it crosses
+zero (linearly interpolated between the step's ends), the road inside the step taken
+from the quintic Hermite through its values and slopes at the step's start, middle and
+end. Measured against scipy's DOP853 at rtol 1e-10 with the wheels leaving the road, the
+worst total-force error at 2 steps per sample is 5e-5 of the static load (1e-3 without
+the splitting) and falls about 8-fold per halving of the step.
 
 Steady state (``periodic``, ``closed``). Starting from rest, the vehicle first drives
 the last stretch of the loop in which its slowest mode decays by 1e-12 (or whole loops
@@ -56,9 +61,16 @@ when the loop is shorter), then drives whole loops until the state at a loop's e
 repeats the state at its start to :data:`PERIODIC_TOLERANCE`: the motion that differs,
 measured by its energy with the tires on (``(dv^T M dv + dq^T K dq) / 2``), at most
 PERIODIC_TOLERANCE^2 times the tires' static strain energy ``sum W_j^2 / (2 k_j)`` (a
-tire-force amplitude of about 1e-9 of the static load). The last loop is reported. A
-piecewise-linear dissipative system settles to one periodic response in practice; when it
-does not within :data:`MAX_PERIODS` loops the result says so in a warning.
+tire-force amplitude of about 1e-9 of the static load). The last loop is reported.
+With moderate lift-off the response repeats after one loop (an ISO 8608 class D road at
+80 km/h, wheels in the air 23 % of the time). Wheels that bounce much of the time
+(class E and rougher at 80 km/h, the Belgian block) make an impact oscillator whose
+response can be subharmonic (a 2-loop period on the 2 in RMS course) or chaotic: no loop
+repeats the one before. After :data:`MAX_PERIODS` loops the statistics are then pooled
+over the last :data:`STATISTICS_LOOPS` loops, the histories are those of the last loop,
+and a warning says so, with the loop-to-loop spread of DLC. In that regime the force
+history depends on every detail (of the road, of the step), and only its statistics
+mean something: DLC to about 1 % (measured over step sizes).
 
 ``lead-in``: as :mod:`pitchroll.timedomain`: the vehicle starts from rest in static
 equilibrium on the flat road just before the first sample (:data:`N_BEFORE` samples plus

@@ -75,7 +75,8 @@ def check_text_head(p: Path, head: bytes, what: str) -> bytes:
         # UTF-16 without a byte-order mark: every other byte of ASCII text is NUL
         even, odd = sample[0::2], sample[1::2]
         if len(sample) >= 4 and (
-            even.count(0) > 0.9 * len(even) or odd.count(0) > 0.9 * len(odd)
+            (even.count(0) < 0.1 * len(even) and odd.count(0) > 0.9 * len(odd))
+            or (odd.count(0) < 0.1 * len(odd) and even.count(0) > 0.9 * len(even))
         ):
             raise ProfileError(f"{p}: UTF-16 text; save it as UTF-8 (or ASCII) and read that")
         raise ProfileError(f"{p}: binary data, not {what}")

@@ -196,8 +196,10 @@ class _Header:
 
 
 def _read_lines(p: Path) -> tuple[bytes, list[str]]:
-    from pitchroll.io import check_text_head, read_bytes
+    from pitchroll.io import check_path, check_text_head, read_bytes, read_head
 
+    check_path(p)
+    check_text_head(p, read_head(p, 4096), "an ERD file")  # before reading it all
     raw = check_text_head(p, read_bytes(p), "an ERD file")  # UTF-8 byte-order mark dropped
     text = raw.decode("latin-1")
     lines = [line.rstrip("\r") for line in text.split("\n")]

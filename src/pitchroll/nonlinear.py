@@ -36,24 +36,25 @@ the band-limited (trigonometric) interpolant the spectral solver implies, evalua
 the integrator's sub-grid by zero-padding the spectrum; z' and z'' are exact derivatives
 of that interpolant. No spline or hold departs from the linear solvers' road.
 
-Integration. Classical fourth-order Runge-Kutta with a fixed step h / S (h = dx / v,
-S substeps per sample) on the first-order form of (N1), compiled with numba
-(``@njit(cache=True)``), one call per pass over the road (no Python loop over time steps).
-Why RK4: the contact law is continuous but has a kink, so implicit schemes would need a
-nonlinear (piecewise-linear) solve per step for no gain in order; the system is not
-stiff (the largest eigenvalue |lambda| of the model with its tires on is 77 1/s for the
-seed truck, its wheel hop), so an explicit scheme is stable at the steps accuracy asks
-for anyway. S is the least integer with ``|lambda|_max h / S <= SUBSTEP_THETA`` (:data:`SUBSTEP_THETA`):
-RK4's relative error per cycle of a mode is about (|lambda| h)^4 / 120, below 1e-6
-there. RK4 needs the road at the step's start, middle and end: the sub-grid holds 2 S
-points per sample. Lift-off and touch-down put a kink into the force (F is continuous,
-dF/dt jumps), across which RK4 would fall to about second order; so a step in which a
-tire's would-be force changes sign is redone as two RK4 steps that meet where it crosses
-zero (linearly interpolated between the step's ends), the road inside the step taken
-from the quintic Hermite through its values and slopes at the step's start, middle and
-end. Measured against scipy's DOP853 at rtol 1e-10 with the wheels leaving the road, the
-worst total-force error at 2 steps per sample is 5e-5 of the static load (1e-3 without
-the splitting) and falls about 8-fold per halving of the step.
+Integration. Classical fourth-order Runge-Kutta with a fixed step h / S (h = dx / v, S
+substeps per sample) on the first-order form of (N1), compiled with numba
+(``@njit(cache=True)``), one call per pass over the road (no Python loop over time
+steps). Why RK4: the contact law is continuous but has a kink, so implicit schemes would
+need a nonlinear (piecewise-linear) solve per step for no gain in order; the system is
+not stiff (the largest eigenvalue |lambda| of the model with its tires on is 77 1/s for
+the seed truck, its wheel hop), so an explicit scheme is stable at the steps accuracy
+asks for anyway. S is the least integer with ``|lambda|_max h / S <= SUBSTEP_THETA``
+(:data:`SUBSTEP_THETA`): RK4's relative error per cycle of a mode is about (|lambda|
+h)^4 / 120, below 1e-6 there. RK4 needs the road at the step's start, middle and end:
+the sub-grid holds 2 S points per sample. Lift-off and touch-down put a kink into the
+force (F is continuous, dF/dt jumps), across which RK4 would fall to about second order;
+so a step in which a tire's would-be force changes sign is redone as two RK4 steps that
+meet where it crosses zero (linearly interpolated between the step's ends), the road
+inside the step taken from the quintic Hermite through its values and slopes at the
+step's start, middle and end. Measured against scipy's DOP853 at rtol 1e-10 with the
+wheels leaving the road, the worst total-force error at 2 steps per sample is 5e-5 of
+the static load (1e-3 without the splitting) and falls about 8-fold per halving of the
+step.
 
 Steady state (``periodic``, ``closed``). Starting from rest, the vehicle first drives
 the last stretch of the loop in which its slowest mode decays by 1e-12 (or whole loops

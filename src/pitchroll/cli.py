@@ -41,7 +41,8 @@ class _Group(click.Group):
         sys.exit(code if isinstance(code, int) else 0)
 
 #: Subcommand modules under pitchroll.commands, each exposing ``command``.
-COMMANDS = ("analyze", "sweep", "report", "demo", "batch", "damage", "iri", "roughness", "synth")
+COMMANDS = ("analyze", "sweep", "report", "demo", "batch", "damage", "iri", "roughness", "synth",
+            "fleet", "wim")
 
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})

@@ -845,10 +845,12 @@ def solve_case(profile: RoadProfile, entry: FleetEntry, case: Case, *,
         else:
             result = analyze(profile, vehicle, entry.model, case.speed_m_s,
                              spacing_m=entry.spacing_m, **kwargs)
-    except TypeError as exc:
-        if "footprint_m" in str(exc):
-            raise OptionError("--footprint: this solver does not take a footprint yet") from None
-        raise
+    except PitchrollError as exc:  # name the fleet's type: the file's entry is the cause
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if text.startswith(f"{profile.source}: "):
+            text = text[len(profile.source) + 2:]
+        raise type(exc)(f"{profile.source}: fleet type '{entry.label}' at "
+                        f"{case.speed_m_s * 3.6:.4g} km/h: {text}") from None
     return replace(result, rate_N_per_s=None)  # the rates are not needed: free their memory
 
 
@@ -1358,15 +1360,72 @@ def plot_map(fmap: FleetMap, profile: RoadProfile | None = None, axes: Any = Non
     top.set_title(f"{Path(fmap.source).name}: fleet amplification of the aggregate force "
                   f"(n = {fmap.exponent:g})", fontsize=10)
     for ip, path in enumerate(fmap.wheel_paths):
-        bottom.plot(fmap.x_m, fmap.amplification[ip], lw=0.6, label=f"wheel path {path}")
+        bottom.plot(fmap.x_m, fmap.amplification[ip], lw=0.5, alpha=0.8,
+                    label=f"wheel path {path}")
     for h in fmap.hotspots:
         for ax in (top, bottom):
-            ax.axvspan(h["start_m"], h["end_m"] + 1e-9, color="red", alpha=0.25, lw=0)
+            ax.axvspan(h["start_m"], h["end_m"] + fmap.dx_m, color="red", alpha=0.2, lw=0)
+    for h in fmap.hotspots[:20]:
         bottom.plot([h["peak_m"]], [h["peak_amplification"]], "v", color="red", ms=4)
+        if h["rank"] <= 5:
+            bottom.annotate(str(h["rank"]), (h["peak_m"], h["peak_amplification"]),
+                            textcoords="offset points", xytext=(3, 3), fontsize=7,
+                            color="red")
     bottom.axhline(1.0, color="k", lw=0.5)
     bottom.set_xlabel("road position x [m]")
     bottom.set_ylabel("amplification [-]")
     bottom.legend(loc="upper right", fontsize=8,
-                  title=f"hot spots (top {100 * HOTSPOT_FRACTION:g} %) in red",
+                  title=f"hot spots (top {100 * HOTSPOT_FRACTION:g} %) shaded, 20 worst marked",
                   title_fontsize=8)
     return top, bottom
+
+
+# =============================================================================== files
+#: The files :func:`write_outputs` writes into its folder.
+OUTPUT_FILES = ("map.csv", "map.nc", "hotspots.csv", "map.png", "summary.json")
+
+
+def write_outputs(fmap: FleetMap, info: dict[str, Any], folder: str | Path,
+                  profile: RoadProfile | None = None) -> dict[str, str]:
+    """Write the map (``map.csv``, ``map.nc``), ``hotspots.csv``, the figure ``map.png`` and
+    ``summary.json`` (`info`) into `folder` (created if its parent exists), each atomically.
+
+    Returns
+    -------
+    dict
+        File kind to path written.
+    """
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pitchroll.export import atomic_path
+
+    out = Path(folder)
+    if out.exists() and not out.is_dir():
+        raise OptionError(f"--out {out}: exists and is not a folder")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.is_dir():
+        raise OptionError(f"--out {out}: the folder {parent} does not exist")
+    out.mkdir(exist_ok=True)
+    files = {name: str(out / name) for name in OUTPUT_FILES}
+    with atomic_path(files["map.csv"]) as tmp:
+        fmap.table().to_csv(tmp, index=False, float_format="%.10g")
+    ds = fmap.to_dataset()
+    ds.attrs["footprint_m"] = list(fmap.footprint_m) or [float("nan")]
+    with atomic_path(files["map.nc"]) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4")
+    with atomic_path(files["hotspots.csv"]) as tmp:
+        hotspot_table(fmap).to_csv(tmp, index=False, float_format="%.10g")
+    top, _ = plot_map(fmap, profile)
+    figure = top.get_figure(root=True)
+    figure.tight_layout()
+    with atomic_path(files["map.png"]) as tmp:
+        figure.savefig(tmp, format="png", dpi=120)
+    plt.close(figure)
+    with atomic_path(files["summary.json"]) as tmp:
+        tmp.write_text(json.dumps({**info, "files": files}, indent=1, allow_nan=False) + "\n")
+    return files

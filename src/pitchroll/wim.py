@@ -264,3 +264,21 @@ def wim_assessment(run: FleetRun, at_m: float,
                          stretch_gvw_mean=g_mean, stretch_gvw_std=g_std,
                          stretch_axle_std=a_std, best_at_m=float(x[best]),
                          source=run.profile.source)
+
+
+def write_stretch(assessment: WimAssessment, path: str) -> None:
+    """The stretch around the site as CSV: ``x_m, gvw_error_mean, gvw_error_std,
+    gvw_error_rms, axle_ratio_std`` (fractions), atomically."""
+    import pandas as pd
+
+    from pitchroll.export import atomic_path
+
+    table = pd.DataFrame({
+        "x_m": assessment.stretch_x_m,
+        "gvw_error_mean": assessment.stretch_gvw_mean,
+        "gvw_error_std": assessment.stretch_gvw_std,
+        "gvw_error_rms": np.hypot(assessment.stretch_gvw_mean, assessment.stretch_gvw_std),
+        "axle_ratio_std": assessment.stretch_axle_std,
+    })
+    with atomic_path(path) as tmp:
+        table.to_csv(tmp, index=False, float_format="%.10g")

@@ -1,0 +1,126 @@
+"""``pitchroll fleet``: a fleet's loads mapped along each road, aggregate force, hot spots."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from pitchroll.commands._common import (
+    _remember_footprint,
+    emit_json,
+    handle_errors,
+    profile_options,
+    read_profile_file,
+)
+
+BOUNDARY_CHOICE = click.Choice(["closed", "lead-in", "periodic"])
+
+
+def fleet_options(func: Any) -> Any:
+    """``--boundary``, ``--footprint`` and ``--workers``, shared by ``fleet`` and ``wim``."""
+    func = click.option(
+        "--workers", type=click.IntRange(1, 256), default=None,
+        help="Vehicle-speed cases solved at once [default: the cores].",
+    )(func)
+    func = click.option(
+        "--footprint", default=None, expose_value=False, callback=_remember_footprint,
+        metavar="M",
+        help="Tire footprint length of every wheel [m]; 0 is the paper's point contact "
+        "[default: each vehicle's tire_footprint, 0.25 m].",
+    )(func)
+    return click.option(
+        "--boundary", type=BOUNDARY_CHOICE, default="closed", show_default=True,
+        help="closed: the profile closed into a smooth loop (positions wrap); lead-in: only "
+        "the window after the start-up counts; periodic: the paper's.",
+    )(func)
+
+
+def footprint_from_context() -> float | None:
+    """The ``--footprint`` the user gave (None: the vehicles' own)."""
+    ctx = click.get_current_context(silent=True)
+    return ctx.meta.get("pitchroll.footprint") if ctx is not None else None
+
+
+@click.command("fleet")
+@click.argument("profiles", nargs=-1, required=True, type=click.Path(dir_okay=True))
+@click.option("--fleet", "fleet_path", required=True, type=click.Path(dir_okay=False),
+              help="Fleet TOML file ([[fleet.vehicle]] tables; docs/fleets.md).")
+@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False),
+              help="Output folder (created; one subfolder per profile when several).")
+@click.option("--exponent", type=float, default=4.0, show_default=True,
+              help="Damage exponent n of the aggregate force [-], > 0.")
+@fleet_options
+@click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
+@profile_options
+@handle_errors
+def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: float,
+            boundary: str, workers: int | None, as_json: bool, units: str | None) -> None:
+    """Loads of a fleet at every road position of each PROFILE: mean and 95th percentile
+    load, aggregate force (sum of (P/P_ref)^n, P_ref = 40 kN, the 80 kN ESAL axle's wheel)
+    and its amplification over static loads, hot spots, and a summary.
+
+    Writes map.csv, map.nc, hotspots.csv, map.png and summary.json into OUT (into
+    OUT/<profile name>/ for each of several profiles).
+    """
+    from pitchroll import fleet as fl
+    from pitchroll.errors import OptionError
+
+    if not exponent > 0 or exponent != exponent or exponent == float("inf"):
+        raise OptionError(f"option --exponent must be a number > 0, got {exponent!r}")
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise OptionError(f"option --out: {out} exists and is not a folder")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.is_dir():
+        raise OptionError(f"option --out: the folder {parent} does not exist")
+    fleet = fl.load_fleet(fleet_path)
+    roads = [read_profile_file(p, units) for p in profiles]  # all read before any solving
+    footprint = footprint_from_context()
+    folders = _folders(out, profiles)
+    results = []
+    for road in roads:
+        run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint,
+                           workers=workers)
+        fmap = fl.fleet_map(run, exponent)
+        results.append((road, fmap, fl.summary(fmap, run)))
+        del run
+    if len(folders) > 1:
+        out.mkdir(exist_ok=True)
+    summaries = []
+    for (road, fmap, info), folder in zip(results, folders, strict=True):
+        info["files"] = fl.write_outputs(fmap, info, folder, road)
+        summaries.append(info)
+    if len(summaries) > 1:
+        from pitchroll.export import atomic_path
+
+        with atomic_path(out / "summary.json") as tmp:
+            import json
+
+            tmp.write_text(json.dumps({"roads": summaries}, indent=1, allow_nan=False) + "\n")
+    if as_json:
+        emit_json({"out": str(out), "roads": summaries})
+        return
+    for info in summaries:
+        rep = info["repeatability"]["mean_correlation"]
+        click.echo(
+            f"{info['profile']}: the worst 5 % of the road carries "
+            f"{100 * info['worst_5pct_damage_share']:.1f} % of the damage; peak amplification "
+            f"{info['peak_amplification']:.3g} at {info['peak_at_m']:.2f} m (wheel path "
+            f"{info['peak_wheel_path']}); {info['hotspots']} hot spots"
+            + (f"; repeatability between types {rep:.2f}" if rep is not None else "")
+            + f"; written to {Path(info['files']['map.csv']).parent}"
+        )
+
+
+def _folders(out: Path, profiles: tuple[str, ...]) -> list[Path]:
+    if len(profiles) == 1:
+        return [out]
+    names: dict[str, int] = {}
+    folders = []
+    for p in profiles:
+        stem = Path(p).stem or "profile"
+        names[stem] = names.get(stem, 0) + 1
+        folders.append(out / (stem if names[stem] == 1 else f"{stem}_{names[stem]}"))
+    return folders

@@ -1,0 +1,53 @@
+"""``pitchroll wim``: the dynamic-load part of a weigh-in-motion scale's error at chainage X."""
+
+from __future__ import annotations
+
+import click
+
+from pitchroll.commands._common import (
+    emit_json,
+    handle_errors,
+    profile_options,
+    read_profile_file,
+)
+from pitchroll.commands.fleet import fleet_options, footprint_from_context
+
+
+@click.command("wim")
+@click.argument("profile", type=click.Path(dir_okay=True))
+@click.option("--at", "at_m", type=float, required=True, help="Chainage X of the scale [m].")
+@click.option("--fleet", "fleet_path", default=None, type=click.Path(dir_okay=False),
+              help="Fleet TOML file [default: the bundled example fleet].")
+@click.option("--half-width", "half_width_m", type=float, default=100.0, show_default=True,
+              help="Search X +- this distance for the best place [m].")
+@click.option("--out", "out_path", default=None, type=click.Path(dir_okay=False),
+              help="Write the stretch (x_m, GVW error mean and std, axle ratio std) to CSV.")
+@fleet_options
+@click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
+@profile_options
+@handle_errors
+def command(profile: str, at_m: float, fleet_path: str | None, half_width_m: float,
+            out_path: str | None, boundary: str, workers: int | None, as_json: bool,
+            units: str | None) -> None:
+    """Axle-load ratio, gross-weight and axle-group (tandem, tridem) error of a WIM scale at
+    X on PROFILE over a fleet: mean, standard deviation and 95 % interval per vehicle type and
+    for the fleet, and along X +- 100 m. Predicts the dynamic-load part of the WIM error only.
+    """
+    from pitchroll import fleet as fl
+    from pitchroll import wim
+    from pitchroll.errors import OptionError
+
+    if out_path is not None and not out_path.lower().endswith(".csv"):
+        raise OptionError(f"option --out: {out_path} must be a .csv file name")
+    fleet = fl.load_fleet(fleet_path or fl.example_fleet_path())
+    road = read_profile_file(profile, units)
+    run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_from_context(),
+                       workers=workers)
+    assessment = wim.wim_assessment(run, at_m, half_width_m)
+    if out_path is not None:
+        wim.write_stretch(assessment, out_path)
+    if as_json:
+        emit_json({**assessment.to_dict(), "fleet": fleet.to_dict(),
+                   "warnings": list(run.warnings)})
+    else:
+        click.echo(assessment.table())

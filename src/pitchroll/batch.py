@@ -827,6 +827,8 @@ def _quiet_distributed() -> Iterator[None]:
     workers' tracebacks after Ctrl-C, are replaced by pitchroll's one line."""
     import logging
 
+    import distributed  # noqa: F401 - its import sets these loggers' levels: first
+
     names = ["distributed", "tornado", "asyncio"]
     names += [n for n in list(logging.root.manager.loggerDict)
               if n.startswith(("distributed.", "tornado."))]  # they set their own levels

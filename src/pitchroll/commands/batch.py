@@ -30,8 +30,9 @@ from pitchroll.commands._common import (
 )
 @click.option("--scheduler", default=None, help="Use a running Dask scheduler (tcp://host:port).")
 @click.option(
-    "--timeout", "timeout_s", type=click.FloatRange(min=0, min_open=True), default=10.0,
-    show_default=True, help="Seconds to wait for --scheduler to answer [s].",
+    "--timeout", "timeout_s", default="10", show_default=True,
+    help="Seconds to wait for --scheduler to answer and to have workers, and for a lost "
+    "scheduler or workers to come back before giving up [s].",
 )
 @click.option(
     "--files-per-task", type=click.IntRange(min=1), default=None,
@@ -51,7 +52,7 @@ def command(
     outdir: str,
     workers: int | None,
     scheduler: str | None,
-    timeout_s: float,
+    timeout_s: str,
     files_per_task: int | None,
     retry_errors: bool,
     quiet: bool,
@@ -65,6 +66,7 @@ def command(
     from pitchroll import batch
 
     speed = speed_m_s(speed_kmh)
+    timeout = batch.check_timeout(timeout_s)
     vehicle = load_vehicle_with_overrides(vehicle_spec)
     meta = click.get_current_context().meta
     params = batch.BatchParameters(
@@ -87,7 +89,7 @@ def command(
             retry_errors=retry_errors,
             progress=not quiet and sys.stderr.isatty(),
             on_task_done=count,
-            connect_timeout_s=timeout_s,
+            connect_timeout_s=timeout,
         )
     except KeyboardInterrupt:
         click.echo(
@@ -99,6 +101,16 @@ def command(
         click.echo(
             f"{summary.n_results} profiles with results, {summary.n_errors} with errors "
             f"({summary.n_done} analysed now, {summary.n_skipped} done before, "
-            f"{summary.elapsed_s:.1f} s) in {summary.outdir}",
+            f"{summary.elapsed_s:.1f} s) in {summary.outdir}{_where(summary)}",
             err=True,
         )
+
+
+def _where(summary: object) -> str:
+    from pitchroll import batch
+
+    assert isinstance(summary, batch.BatchSummary)
+    if summary.where != "in-process":
+        return ""
+    return (f"; analysed in this process (at most {batch.IN_PROCESS_MAX_FILES} files do "
+            "not pay for starting Dask workers; --workers N starts them)")

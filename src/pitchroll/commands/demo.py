@@ -35,10 +35,12 @@ def command(out_dir: str) -> None:
     from pathlib import Path
 
     from pitchroll.data import bundled_profiles
+    from pitchroll.export import check_outputs
     from pitchroll.report import MARKER, _check_target, _move_into_place, write_report
     from pitchroll.vehicle import preset
 
     target = Path(out_dir)
+    check_outputs(folders=[("--out", target)])
     _check_target(target)
     parent = target.parent if str(target.parent) else Path(".")
     truck = preset("seed-truck-axle")

@@ -36,6 +36,9 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
     left/right coherence."""
     if plot_path is not None and Path(plot_path).suffix.lower() != ".png":
         fail(f"--plot: {plot_path!r} must end in .png")
+    from pitchroll.export import check_outputs
+
+    check_outputs([("--plot", plot_path)], inputs=[profile])
     road = read_profile_file(profile, units)
     from pitchroll import roughness as rg
     from pitchroll.errors import ProfileError
@@ -106,7 +109,10 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
         )
         figure = ax.get_figure(root=True)
         assert figure is not None
-        figure.savefig(plot_path, dpi=110)
+        from pitchroll.export import atomic_path
+
+        with atomic_path(plot_path) as tmp:
+            figure.savefig(tmp, dpi=110, format="png")
         plt.close(figure)
         summary["plot"] = plot_path
     if as_json:

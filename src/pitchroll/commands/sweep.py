@@ -84,13 +84,9 @@ def command(
             raise OptionError(f"--set {item!r}: expected FIELD=VALUES, e.g. sprung_mass=5e3:8e3:4")
         name, spec = item.split("=", 1)
         grid[name.strip()] = range_values(spec, f"--set {name.strip()}")
-    for path in (out_path, plot_path):
-        if path is not None:
-            from pathlib import Path
+    from pitchroll.export import check_outputs
 
-            parent = Path(path).parent
-            if not parent.is_dir():
-                raise OptionError(f"{path}: the folder {parent} does not exist")
+    check_outputs([("--out", out_path), ("--plot", plot_path)], inputs=profiles)
     if plot_path is not None and not plot_path.lower().endswith(".png"):
         raise OptionError(f"--plot {plot_path}: the figure must be a .png file")
     vehicle = load_vehicle_with_overrides(vehicle_spec)

@@ -71,6 +71,9 @@ def command(
             fail(f"--seed: got {seed!r}; allowed: a non-negative integer")
         if seed_value is not None and seed_value < 0:
             fail(f"--seed: got {seed!r}; allowed: a non-negative integer")
+    from pitchroll.export import check_outputs
+
+    check_outputs([("--out", out)])
     road = synthesize(
         length_m,
         dx_m,

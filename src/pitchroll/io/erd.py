@@ -504,6 +504,9 @@ def write_erd(
         with os.fdopen(fd, "w", newline="", encoding="latin-1", errors="replace") as fh:
             fh.write("\r\n".join(header) + "\r\n")
             np.savetxt(fh, table, fmt="%.15g", delimiter=" ", newline="\r\n")
+        from pitchroll.export import file_mode
+
+        os.chmod(tmp, file_mode())  # mkstemp makes 0600; honour the umask
         os.replace(tmp, p)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -470,6 +470,9 @@ def write_text(profile: RoadProfile, path: str | Path, *, units: str = "m") -> N
         with os.fdopen(fd, "w") as fh:
             fh.write(",".join(["distance_m", *names]) + "\n")
             np.savetxt(fh, table, delimiter=",", fmt="%.10g")
+        from pitchroll.export import file_mode
+
+        os.chmod(tmp, file_mode())  # mkstemp makes 0600; honour the umask
         os.replace(tmp, p)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

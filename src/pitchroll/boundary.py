@@ -18,6 +18,7 @@ Two boundary treatments, shared by :mod:`pitchroll.spectral` and
        discarding a lead-in: the distance in which the slowest vehicle mode
        decays to 1 % (:data:`LEAD_IN_DECAY`), plus the spacing l for the
        bicycle model (contact 2 reaches the first sample only after l).
+
     The spectral solver realizes this exactly as a linear (not circular)
     convolution: the track is extended by a smooth (cubic Hermite) return to zero and a
     flat zero stretch long enough for the response to die out to 1e-12

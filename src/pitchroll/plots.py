@@ -266,7 +266,7 @@ def plot_sweep(
     Parameters
     ----------
     result : pitchroll.sweep.SweepResult
-        Arrays indexed (profile, speed, *swept, contact).
+        Arrays indexed ``(profile, speed, *swept, contact)``.
     variable : {"dlc", "rdf_std"}
         DLC [-] or std(dF/dt) [N/s] (the paper's S_Jt).
     x : str, optional
@@ -457,7 +457,7 @@ def quarter_reference(result: Any, roads: Sequence[Any]) -> Any:
     Returns
     -------
     SweepResult
-        Model ``"quarter"``, arrays (profile, speed, *swept, 1).
+        Model ``"quarter"``, arrays ``(profile, speed, *swept, 1)``.
     """
     from pitchroll.sweep import run_sweep
 

@@ -10,8 +10,8 @@ integer multiple of dx or not.
 
 Statistics. With ``boundary="periodic"`` the standard deviations follow from the
 force spectrum by Parseval, without an inverse transform:
-var F = (2 / N^2) sum_{k=1}^{N/2-1} |F_k|^2 and likewise for dF/dt with
-|i omega_k F_k|^2. With ``boundary="lead-in"`` (see :mod:`pitchroll.boundary`)
+``var F = (2 / N^2) sum_{k=1}^{N/2-1} |F_k|^2`` and likewise for dF/dt with
+``|i omega_k F_k|^2``. With ``boundary="lead-in"`` (see :mod:`pitchroll.boundary`)
 the forces are transformed back and the statistics taken over the window
 after the lead-in. In both, the Nyquist component of an even-length record is
 left out: a sampled cosine at Nyquist has no defined phase or derivative.
@@ -113,7 +113,7 @@ def force_spectra(
 
     Returns
     -------
-    ndarray, shape (n_contacts, *broadcast(P, n_freq)), complex
+    ndarray, shape ``(n_contacts, *broadcast(P, n_freq))``, complex
         Force spectrum per contact [N] (rfft convention).
     """
     model = road.setup.model

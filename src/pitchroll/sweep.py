@@ -79,7 +79,7 @@ def _apply(vehicle: Vehicle, name: str, value: float) -> Vehicle:
 
 @dataclass(frozen=True)
 class SweepResult:
-    """Statistics over a parameter grid; arrays indexed (profile, speed, *swept, contact).
+    """Statistics over a parameter grid; arrays indexed ``(profile, speed, *swept, contact)``.
 
     Attributes
     ----------

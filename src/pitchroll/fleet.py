@@ -1076,12 +1076,39 @@ def weighted_quantile(values: FArray, weights: FArray, q: float) -> FArray:
     w = np.asarray(weights, dtype=float)
     if v.shape[0] == 1:
         return v[0].copy()
-    order = np.argsort(v, axis=0, kind="stable")
-    cum = np.cumsum(w[order], axis=0)
     target = q * w.sum() * (1.0 - 1e-12)
-    k = np.argmax(cum >= target, axis=0)[np.newaxis]
-    rows = np.take_along_axis(order, k, axis=0)
-    return np.asarray(np.take_along_axis(v, rows, axis=0)[0], dtype=float)
+    out = np.empty(v.shape[1])
+    step = 8192  # columns per block: each block sorted row-contiguous (fast), small in memory
+    for a in range(0, v.shape[1], step):
+        block = np.ascontiguousarray(v[:, a: a + step].T)  # (columns, passages)
+        order = np.argsort(block, axis=1)
+        cum = np.cumsum(w[order], axis=1)
+        k = np.argmax(cum >= target, axis=1)
+        rows = np.arange(block.shape[0])
+        out[a: a + step] = block[rows, order[rows, k]]
+    return out
+
+
+def _power(values: FArray, exponent: float, inplace: bool = False) -> FArray:
+    """values ** exponent, by repeated squaring for whole exponents up to 16 (several times
+    faster than the general power on large arrays; the same numbers to rounding).
+    `inplace`: `values` may be overwritten (and returned)."""
+    n = int(exponent)
+    if n != exponent or not 1 <= n <= 16:
+        return np.asarray(np.power(values, exponent), dtype=float)
+    base = values if inplace else values.copy()
+    result: FArray | None = None
+    while True:
+        if n & 1:
+            if n == 1 and result is None:
+                return base
+            result = base.copy() if result is None else np.multiply(result, base, out=result)
+        n >>= 1
+        if not n:
+            break
+        np.multiply(base, base, out=base)
+    assert result is not None
+    return result
 
 
 def common_range(passages: Sequence[Passage]) -> tuple[int, int]:
@@ -1129,40 +1156,48 @@ def fleet_map(run: FleetRun, exponent: float = DEFAULT_EXPONENT, *,
     contrib_idx = np.zeros(shape, dtype=np.int64)
     contrib_share = np.zeros(shape)
     for ip, path in enumerate(paths):
-        rows: list[FArray] = []
+        rows: list[FArray] = []  # views into the passages' loads: nothing copied
         weights: list[float] = []
         owners: list[tuple[int, str]] = []
+        statics: list[float] = []
         for p in passages:
             s = lo - p.loads.first_index
             for w, t in enumerate(p.loads.track):
-                if t != path:
-                    continue
-                rows.append(p.loads.load_N[w, s: s + n_x])
-                weights.append(p.case.weight)
-                owners.append((p.entry, p.loads.labels[w]))
-                static = p.loads.static_load_N[w]
-                static_agg[ip] += p.case.weight * (max(static, 0.0) / p_ref) ** exponent
-                static_mean[ip] += p.case.weight * static
-                type_sum[p.entry, ip] += p.case.weight * (rows[-1] - static)
-                type_w[p.entry, ip] += p.case.weight
-        loads = np.vstack(rows)
+                if t == path:
+                    rows.append(p.loads.load_N[w, s: s + n_x])
+                    weights.append(p.case.weight)
+                    owners.append((p.entry, p.loads.labels[w]))
+                    statics.append(float(p.loads.static_load_N[w]))
         wts = np.asarray(weights, dtype=float)
+        ps = np.asarray(statics, dtype=float)
         total_w = wts.sum()
-        mean[ip] = wts @ loads / total_w
-        static_mean[ip] /= total_w
-        p95[ip] = weighted_quantile(loads, wts, 0.95)
-        terms = wts[:, None] * (np.maximum(loads, 0.0) / p_ref) ** exponent
-        agg[ip] = terms.sum(axis=0)
-        # who contributes most at each x: sum the cases of each (type, wheel)
-        keys = list(dict.fromkeys(owners))
+        static_agg[ip] = wts @ _power(np.maximum(ps, 0.0) / p_ref, exponent)
+        static_mean[ip] = wts @ ps / total_w
+        entry_of = np.array([o[0] for o in owners])
+        by_type = np.zeros((len(types), wts.size))  # weights of each type's rows
+        by_type[entry_of, np.arange(wts.size)] = wts
+        type_w[:, ip] = by_type.sum(axis=1)
+        keys = list(dict.fromkeys(owners))  # (type, wheel): who contributes most at x
         contributors.append(tuple(f"{types[e]}: {lab}" for e, lab in keys))
-        by_key = np.zeros((len(keys), n_x))
         index = {k: i for i, k in enumerate(keys)}
-        for r, o in enumerate(owners):
-            by_key[index[o]] += terms[r]
-        contrib_idx[ip] = np.argmax(by_key, axis=0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            contrib_share[ip] = by_key.max(axis=0) / agg[ip]
+        by_key = np.zeros((len(keys), wts.size))
+        by_key[[index[o] for o in owners], np.arange(wts.size)] = 1.0
+        step = 16384  # columns per block: every statistic from one block in cache
+        for a in range(0, n_x, step):
+            b = min(n_x, a + step)
+            block = np.stack([r[a:b] for r in rows])
+            mean[ip, a:b] = wts @ block / total_w
+            type_sum[:, ip, a:b] = by_type @ (block - ps[:, None])
+            p95[ip, a:b] = weighted_quantile(block, wts, 0.95)
+            np.maximum(block, 0.0, out=block)
+            block *= 1.0 / p_ref
+            terms = _power(block, exponent, inplace=True)
+            terms *= wts[:, None]
+            agg[ip, a:b] = terms.sum(axis=0)
+            per_key = by_key @ terms
+            contrib_idx[ip, a:b] = np.argmax(per_key, axis=0)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                contrib_share[ip, a:b] = per_key.max(axis=0) / agg[ip, a:b]
     amplification = agg / static_agg[:, None]
     with np.errstate(invalid="ignore", divide="ignore"):
         type_mean = np.where(type_w[:, :, None] > 0, type_sum / type_w[:, :, None], np.nan)

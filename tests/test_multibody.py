@@ -258,3 +258,17 @@ def test_lift_off_warned() -> None:
         res = multibody.analyze(rough, load_whole_vehicle("city-bus"), 25.0)
     assert res.lift_off_fraction is not None and res.lift_off_fraction.max() > 0
     assert any("leave the road" in w for w in res.warnings)
+
+
+def test_solve_symmetric_pivots_where_it_must() -> None:
+    rng = np.random.default_rng(5)
+    F = 64
+    a = rng.normal(size=(F, 3, 3)) + 1j * rng.normal(size=(F, 3, 3))
+    a = a + np.swapaxes(a, 1, 2)  # complex symmetric
+    a[::4, 0, 0] = 0.0  # a zero first pivot at every fourth frequency
+    b = rng.normal(size=(F, 3)) + 0j
+    entries = [[a[:, i, j] if j >= i else None for j in range(3)] for i in range(3)]
+    x = multibody.solve_symmetric(entries, [b[:, i] for i in range(3)])
+    expected = np.linalg.solve(a, b[..., None])[..., 0].T
+    assert np.all(np.isfinite(x))
+    assert np.abs(x - expected).max() < 1e-10 * np.abs(expected).max()

@@ -144,6 +144,84 @@ def wheel_spectra(road: RoadSpectrum, vehicle: AssembledVehicle, footprint_m: Ar
     return out
 
 
+def _real_matmul(W: Array, Z: CArray) -> CArray:
+    """``W @ Z`` for real W (..., a, b) and complex Z (..., b, F) as one real product."""
+    Zr = np.ascontiguousarray(Z).view(np.float64)  # (..., b, 2F)
+    return np.ascontiguousarray(np.matmul(W, Zr)).view(np.complex128)
+
+
+#: A pivot smaller than this fraction of its row's diagonal sends that frequency to
+#: the pivoting solver (numpy.linalg.solve).
+PIVOT_FLOOR = 1e-6
+
+
+def solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> CArray:
+    """Solve complex-symmetric systems, one per frequency, held entry by entry.
+
+    Gaussian elimination without pivoting on the upper triangle (``entries[i][j]``, j >= i,
+    arrays of shape (..., F); None for a structural zero), the natural order of the core's
+    coordinates; a frequency whose pivot falls below :data:`PIVOT_FLOOR` of its diagonal
+    is solved again with partial pivoting (``numpy.linalg.solve``), so the result is that
+    of a pivoting solver everywhere.
+
+    Returns
+    -------
+    ndarray, shape (n, ..., F)
+    """
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return _solve_symmetric(entries, rhs)
+
+
+def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> CArray:
+    n = len(rhs)
+    a = [[entries[i][j] if j >= i else None for j in range(n)] for i in range(n)]
+    original = [list(row) for row in a]  # the updates below make new arrays: no copies
+    r = list(rhs)
+    worst = np.full(rhs[0].shape, np.inf)
+    for k in range(n):
+        pivot = a[k][k]
+        assert pivot is not None
+        diag = original[k][k]
+        assert diag is not None
+        worst = np.minimum(worst, np.abs(pivot) / np.maximum(np.abs(diag), 1e-300))
+        inv = 1.0 / pivot
+        for i in range(k + 1, n):
+            aki = a[k][i]
+            if aki is None:
+                continue
+            f = aki * inv
+            for j in range(i, n):
+                akj = a[k][j]
+                if akj is None:
+                    continue
+                aij = a[i][j]
+                a[i][j] = -f * akj if aij is None else aij - f * akj
+            r[i] = r[i] - f * r[k]
+    x: list[CArray] = [np.empty(0, dtype=complex)] * n
+    for i in range(n - 1, -1, -1):
+        acc = r[i]
+        for j in range(i + 1, n):
+            aij = a[i][j]
+            if aij is not None:
+                acc = acc - aij * x[j]
+        pivot = a[i][i]
+        assert pivot is not None
+        x[i] = acc / pivot
+    out = np.stack(x)
+    bad = np.nonzero(~(worst >= PIVOT_FLOOR))  # NaN counts as bad
+    if bad[0].size:
+        zero = np.zeros(bad[0].size, dtype=complex)
+        full = np.empty((bad[0].size, n, n), dtype=complex)
+        for i in range(n):
+            for j in range(n):
+                e = original[min(i, j)][max(i, j)]
+                full[:, i, j] = zero if e is None else e[bad]
+        b = np.stack([v[bad] for v in rhs], axis=-1)
+        where: tuple[Any, ...] = (slice(None), *bad)
+        out[where] = np.linalg.solve(full, b[..., None])[..., 0].T
+    return out
+
+
 def core_response(
     omega: Array, vehicles: Sequence[AssembledVehicle], z_wheels: CArray
 ) -> tuple[CArray, CArray, CArray]:
@@ -155,66 +233,99 @@ def core_response(
         Angular frequencies [rad/s].
     vehicles : sequence of AssembledVehicle, length P
         Models with the same coordinates and wheels (e.g. the points of a sweep).
-    z_wheels : ndarray, shape (F,) per wheel: (n_wheels, F) or (P, n_wheels, F)
+    z_wheels : ndarray, shape (n_wheels, F) or (P, n_wheels, F)
         Road spectra under the wheels [m].
 
     Returns
     -------
     forces : ndarray, shape (P, n_wheels, F)
         Pavement force spectra [N].
-    q : ndarray, shape (P, n, F)
-        Spectra of all reduced coordinates (core, then unsprung masses).
-    parent : ndarray, shape (P, n_wheels, F)
-        Spectrum of each wheel's parent point (its suspension's upper end) [m].
+    q : ndarray, shape (P, n_core, F)
+        Spectra of the core coordinates (bodies and beams).
+    stroke : ndarray, shape (P, n_wheels, F)
+        Spectrum of each suspended wheel's suspension stroke (parent point minus unsprung
+        mass) [m]; 0 for wheels riding on a beam.
     """
     first = vehicles[0]
     P = len(vehicles)
     nc = first.n_core
-    n = first.M.shape[0]
     nw = first.n_wheels
     cw = np.array(first.corner_wheels, dtype=int)
     dw = np.array(first.direct_wheels, dtype=int)
-    Z = np.broadcast_to(z_wheels, (P, nw, omega.size))
-    stack = lambda name: np.stack([getattr(v, name) for v in vehicles])  # noqa: E731
-    M0, C0, K0 = stack("core_M"), stack("core_C"), stack("core_K")
+    nco = cw.size
+    F = omega.size
+    Z = np.broadcast_to(z_wheels, (P, nw, F))
+
+    def stack(name: str) -> Array:
+        return np.stack([getattr(v, name) for v in vehicles])
+
     rows = np.concatenate([stack("corner_rows"), stack("direct_rows")], axis=1)  # (P,nt,nc)
-    outer = np.einsum("pti,ptj->ptij", rows, rows).reshape(P, -1, nc * nc)
-    ks, cs, mu = stack("corner_stiffness_N_m"), stack("corner_damping_Ns_m"), stack(
-        "corner_mass_kg")
+    iu, ju = np.triu_indices(nc)
+    # D_ij = K0_ij + i w C0_ij - w^2 M0_ij + sum_t coef_t R_ti R_tj: one real product with
+    # the upper-triangle weights W (P, n_pairs, 3 + nt)
+    W = np.concatenate([stack("core_K")[:, iu, ju, None], stack("core_C")[:, iu, ju, None],
+                        stack("core_M")[:, iu, ju, None],
+                        np.swapaxes(rows[:, :, iu] * rows[:, :, ju], 1, 2)], axis=2)
+    structural = np.any(W != 0.0, axis=(0, 2))
+    iw = 1j * omega
+    w2 = omega * omega
+    # per-wheel coefficients, computed once per distinct parameter set of a wheel (the two
+    # sides of an axle, the axles of a group usually share theirs)
+    ks, cs = stack("corner_stiffness_N_m"), stack("corner_damping_Ns_m")
+    mu = stack("corner_mass_kg")
     kt, ct = stack("tire_stiffness_N_m"), stack("tire_damping_Ns_m")
-    forces = np.empty((P, nw, omega.size), dtype=complex)
-    q = np.empty((P, n, omega.size), dtype=complex)
-    parent = np.empty((P, nw, omega.size), dtype=complex)
-    step = max(1, CHUNK_ELEMENTS // max(1, P * nc * nc))
-    for a in range(0, omega.size, step):
-        w = omega[a : a + step]
-        iw = 1j * w
-        w2 = w * w
-        z = Z[:, :, a : a + step]
-        t = kt[:, :, None] + iw * ct[:, :, None]  # (P, nw, f)
-        s = ks[:, :, None] + iw * cs[:, :, None]  # (P, ncorner, f)
-        tc = t[:, cw]
-        v = tc - w2 * mu[:, :, None]
-        d = s + v
-        e = s * v / d
-        g = s * tc / d
-        coef = np.concatenate([e, t[:, dw]], axis=1)  # (P, nt, f)
-        gain = np.concatenate([g * z[:, cw], t[:, dw] * z[:, dw]], axis=1)
-        D = (K0[:, None] + iw[None, :, None, None] * C0[:, None]
-             - w2[None, :, None, None] * M0[:, None])
-        D = D + np.matmul(np.swapaxes(coef, 1, 2), outer).reshape(P, w.size, nc, nc)
-        rhs = np.matmul(np.swapaxes(gain, 1, 2), rows)  # (P, f, nc)
-        qc = np.linalg.solve(D, rhs[..., None])[..., 0]  # (P, f, nc)
-        pq = np.matmul(rows, np.swapaxes(qc, 1, 2))  # (P, nt, f): parent point motion
-        nco = cw.size
-        u = (tc * z[:, cw] + s * pq[:, :nco]) / d
-        forces[:, cw, a : a + step] = tc * (z[:, cw] - u)
-        forces[:, dw, a : a + step] = t[:, dw] * (z[:, dw] - pq[:, nco:])
-        q[:, :nc, a : a + step] = np.swapaxes(qc, 1, 2)
-        q[:, nc:, a : a + step] = u
-        parent[:, cw, a : a + step] = pq[:, :nco]
-        parent[:, dw, a : a + step] = pq[:, nco:]
-    return forces, q, parent
+    keys: dict[bytes, int] = {}
+    kinds: list[int] = []
+    values: list[tuple[Array, ...]] = []
+    for j, w in enumerate(cw):
+        key = np.stack([ks[:, j], cs[:, j], mu[:, j], kt[:, w], ct[:, w]])
+        kinds.append(keys.setdefault(key.tobytes(), len(keys)))
+        if kinds[-1] == len(values):
+            values.append(tuple(col[:, None] for col in key))
+    # corner j: e = s v / d, g = s t / d (eliminated unsprung mass), force F = a Z - g p,
+    # stroke p - u = (v p - t Z) / d; direct wheel: F = t (Z - p)
+    coef_e, coef_g, coef_a, coef_v, coef_t, coef_d = [], [], [], [], [], []
+    for k_s, c_s, m_u, k_t, c_t in values:
+        s_ = k_s + iw * c_s
+        t_ = k_t + iw * c_t
+        v_ = t_ - w2 * m_u
+        d_ = s_ + v_
+        coef_e.append(s_ * v_ / d_)
+        coef_g.append(s_ * t_ / d_)
+        coef_a.append(t_ * (s_ - w2 * m_u) / d_)
+        coef_v.append(v_)
+        coef_t.append(t_)
+        coef_d.append(d_)
+    t_direct = [kt[:, w, None] + iw * ct[:, w, None] for w in dw]
+    nt = nco + dw.size
+    coef = np.empty((P, 3 + nt, F), dtype=complex)
+    coef[:, 0] = 1.0
+    coef[:, 1] = iw
+    coef[:, 2] = -w2
+    gain = np.empty((P, nt, F), dtype=complex)
+    for j, w in enumerate(cw):
+        coef[:, 3 + j] = coef_e[kinds[j]]
+        np.multiply(coef_g[kinds[j]], Z[:, w], out=gain[:, j])
+    for j, w in enumerate(dw):
+        coef[:, 3 + nco + j] = t_direct[j]
+        np.multiply(t_direct[j], Z[:, w], out=gain[:, nco + j])
+    pairs = _real_matmul(W, coef)  # (P, n_pairs, F)
+    rhs = _real_matmul(np.swapaxes(rows, 1, 2), gain)  # (P, nc, F)
+    entries: list[list[CArray | None]] = [[None] * nc for _ in range(nc)]
+    for m in range(iu.size):
+        if structural[m]:
+            entries[int(iu[m])][int(ju[m])] = pairs[:, m]
+    qc = np.moveaxis(solve_symmetric(entries, [rhs[:, i] for i in range(nc)]), 0, 1)
+    pq = _real_matmul(rows, qc)  # (P, nt, F): each wheel's parent point
+    forces = np.empty((P, nw, F), dtype=complex)
+    stroke = np.zeros((P, nw, F), dtype=complex)
+    for j, w in enumerate(cw):
+        k = kinds[j]
+        forces[:, w] = coef_a[k] * Z[:, w] - coef_g[k] * pq[:, j]
+        stroke[:, w] = (coef_v[k] * pq[:, j] - coef_t[k] * Z[:, w]) / coef_d[k]
+    for j, w in enumerate(dw):
+        forces[:, w] = t_direct[j] * (Z[:, w] - pq[:, nco + j])
+    return forces, qc, stroke
 
 
 def generic_force_spectra(omega: Array, vehicle: AssembledVehicle, z_wheels: CArray) -> CArray:
@@ -317,10 +428,10 @@ def analyze_many(
     for a in range(0, len(vehicles), step):
         chunk = list(vehicles[a : a + step])
         zc = z_w if same_inputs else z_w[a : a + step]
-        forces, q, parent = core_response(omega, chunk, zc)
+        forces, q, stroke = core_response(omega, chunk, zc)
         for p, v in enumerate(chunk):
             out.append(_result(profile, st, road, v, speed_m_s, feet[a + p], forces[p], q[p],
-                               parent[p], omega, histories, points))
+                               stroke[p], omega, histories, points))
     return out
 
 
@@ -333,7 +444,7 @@ def _result(
     feet: Array,
     forces: CArray,
     q: CArray,
-    parent: CArray,
+    stroke: CArray,
     omega: Array,
     histories: bool,
     points: Sequence[tuple[str, float, float]],
@@ -342,11 +453,14 @@ def _result(
 
     first = st.first_sample
     f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
-                                              histories=True)
-    assert f_hist is not None and r_hist is not None
+                                              histories=histories)
+    if f_hist is None:  # the lift-off check needs the force over the window
+        check = np.fft.irfft(forces, n=road.n_fft, axis=-1)[..., first : road.n_data]
+    else:
+        check = f_hist
     static = v.static_load_N
-    lift = np.mean(static[:, None] + f_hist <= 0.0, axis=-1)
-    extras = body_outputs(road, v, speed_m_s, first, q, parent, omega, points)
+    lift = np.mean(static[:, None] + check <= 0.0, axis=-1)
+    extras = body_outputs(road, v, speed_m_s, first, q, stroke, omega, points)
     hop = wheel_hop_hz(v.M, v.K)
     warnings: list[str] = []
     result = Result(
@@ -410,30 +524,31 @@ def body_outputs(
     speed_m_s: float,
     first: int,
     q: CArray,
-    parent: CArray,
+    stroke: CArray,
     omega: Array,
     points: Sequence[tuple[str, float, float]] = (),
 ) -> dict[str, Any]:
     """rms bounce [m], pitch and roll [rad] and centre-of-mass vertical acceleration
     [m/s^2] per body, rms suspension stroke per wheel [m] (None for a wheel riding on a
-    beam) and per group side, rms vertical acceleration at the requested points."""
+    beam) and per group side, rms vertical acceleration at the requested points.
+
+    `q` holds the core coordinates' spectra (n_core, F), `stroke` the wheels' (n_wheels, F).
+    """
     desc = v.description
+    nc = v.n_core
     rows: list[Array] = []
     for b in desc.body:
         z, pitch, roll = v.body_rows[b.name]
         rows.append(z)
         rows.append(pitch if pitch is not None else np.zeros_like(z))
         rows.append(roll if roll is not None else np.zeros_like(z))
-    disp = np.array(rows) @ q  # (3 n_bodies, F)
+    disp = _real_matmul(np.array(rows)[:, :nc], q)  # (3 n_bodies, F)
     acc_rows = [v.point_row(b.name, b.x, 0.0) for b in desc.body]
     acc_rows += [v.point_row(name, x, y) for name, x, y in points]
-    acc = -(omega * omega) * (np.array(acc_rows) @ q)
-    nc = v.n_core
-    stroke = np.zeros((v.n_wheels, omega.size), dtype=complex)
-    for j, w in enumerate(v.corner_wheels):
-        stroke[w] = parent[w] - q[nc + j]
+    acc = -(omega * omega) * _real_matmul(np.array(acc_rows)[:, :nc], q)
     groups = list(v.group_stroke_rows)
-    gstroke = (np.array([v.group_stroke_rows[k] for k in groups]) @ q if groups
+    gstroke = (_real_matmul(np.array([v.group_stroke_rows[k] for k in groups])[:, :nc], q)
+               if groups
                else np.zeros((0, omega.size), dtype=complex))
     stds = _std(road, np.concatenate([disp, acc, stroke, gstroke]), speed_m_s, first)
     nb = len(desc.body)

@@ -208,3 +208,23 @@ def test_sweep_checks_lift_off_like_analyze(boundary: str) -> None:
             np.testing.assert_allclose(res.lift_off_fraction[0, 0, i], one.lift_off_fraction,
                                        atol=1e-12)
         assert res.to_dataset()["lift_off_fraction"].attrs["units"] == "-"
+
+
+@pytest.mark.filterwarnings("ignore:.*never settle")
+def test_nonlinear_sweep_equals_single_nonlinear_runs() -> None:
+    """`run_sweep(solver="nonlinear")` gives each point's own nonlinear answer."""
+    from pitchroll.io import read_profile
+    from pitchroll.nonlinear import simulate as nonlinear
+    from pitchroll.sweep import run_sweep
+
+    crg = Path(__file__).parents[1] / "src" / "pitchroll" / "data" / "belgian_block.crg"
+    road = read_profile(crg)
+    res = run_sweep([road], TRUCK, "quarter", [60 / 3.6], {"sprung_mass": [6000.0, 8000.0]},
+                    solver="nonlinear")
+    assert res.lift_off_fraction is not None and res.solver == "nonlinear"
+    for i, mass in enumerate((6000.0, 8000.0)):
+        one = nonlinear(road, TRUCK.with_values(sprung_mass=mass), "quarter", 60 / 3.6)
+        np.testing.assert_allclose(res.dlc[0, 0, i], one.dlc, rtol=1e-12)
+        assert one.lift_off_fraction is not None
+        np.testing.assert_allclose(res.lift_off_fraction[0, 0, i], one.lift_off_fraction)
+        assert np.all(one.lift_off_fraction > 0)

@@ -101,6 +101,8 @@ class SweepResult:
         dynamic) is <= 0 [-]: the wheel would leave the road (None: not checked).
     footprint_m : tuple of float
         The base vehicle's tire footprint per contact [m] (:mod:`pitchroll.tire`).
+    solver : str
+        ``"spectral"`` (linear, exact) or ``"nonlinear"`` (wheel lift-off).
     warnings : tuple of str
         The one-line warnings raised by the sweep (band-limited profiles, lift-off).
     """
@@ -118,6 +120,7 @@ class SweepResult:
     lift_off_fraction: NDArray[np.float64] | None = None
     footprint_m: tuple[float, ...] = ()
     warnings: tuple[str, ...] = ()
+    solver: str = "spectral"
 
     @property
     def dlc(self) -> NDArray[np.float64]:
@@ -166,6 +169,7 @@ class SweepResult:
                 "vehicle": self.vehicle.to_toml(),
                 "swept": ",".join(self.swept),
                 "footprint_m": list(self.footprint_m),
+                "solver": self.solver,
                 "software": "pitchroll",
             },
         )
@@ -213,6 +217,7 @@ def run_sweep(
     lead_in_m: float | None = None,
     progress: bool = False,
     check_lift_off: bool = True,
+    solver: str = "spectral",
 ) -> SweepResult:
     """DLC and std(dF/dt) over a grid of parameters, for one or many profiles.
 
@@ -236,6 +241,10 @@ def run_sweep(
     check_lift_off : bool
         Check every point's linear answer for lift-off (total tire force <= 0 in the
         window; one inverse transform per point and contact) and warn once, in one line.
+    solver : {"spectral", "nonlinear"}
+        ``nonlinear``: every point by :func:`pitchroll.nonlinear.simulate` (tires that
+        cannot pull), one point at a time; ``lift_off_fraction`` is then the share of
+        the time each wheel is off the road.
 
     Returns
     -------
@@ -297,9 +306,16 @@ def run_sweep(
     static_sets = np.array([v.static_loads(model) for v in vehicles])  # type: ignore[arg-type]
     notes: list[str] = []
 
+    if solver not in ("spectral", "nonlinear"):
+        raise OptionError(f"unknown solver '{solver}' for a sweep; allowed: spectral, nonlinear")
     bar = _progress_bar(out_lead.size, progress)
     try:
         for ip, profile in enumerate(profiles):
+            if solver == "nonlinear":
+                _nonlinear_points(profile, vehicles, model, speeds, spacings, boundary,
+                                  lead_in_m, bar, out_f[ip], out_r[ip], out_lead[ip],
+                                  out_lift[ip])
+                continue
             st = bnd.setup(
                 profile, vehicles[0], model, speeds[0], spacing_m=spacings[0], boundary=boundary,
                 lead_in_m=0.0 if boundary == "lead-in" else None,
@@ -367,7 +383,7 @@ def run_sweep(
         bar.close()
 
     static = static_sets  # (n_sets, n_contacts)
-    if check_lift_off and np.any(out_lift > 0):
+    if solver == "spectral" and check_lift_off and np.any(out_lift > 0):
         from pitchroll.warn import emit
 
         count = int(np.count_nonzero(np.any(out_lift > 0, axis=-1)))
@@ -402,7 +418,8 @@ def run_sweep(
         rate_std_N_per_s=arrays[1],
         static_load_N=arrays[2],
         lead_in_m=lead,
-        lift_off_fraction=arrays[3] if check_lift_off else None,
+        lift_off_fraction=arrays[3] if check_lift_off or solver == "nonlinear" else None,
+        solver=solver,
         footprint_m=tuple(vehicle.tire_footprint[:n_contacts]),
         warnings=tuple(notes),
     )
@@ -574,6 +591,29 @@ def _stats(
         f_std[:, i] = f_hist[:, i, first:].std(axis=-1)
         r_std[:, i] = r_hist[:, i, first:].std(axis=-1)
     return f_std, r_std
+
+
+def _nonlinear_points(
+    profile: RoadProfile, vehicles: Sequence[Vehicle], model: str,
+    speeds: Sequence[float], spacings: Sequence[float | None], boundary: str,
+    lead_in_m: float | None, bar: Any, out_f: NDArray[np.float64],
+    out_r: NDArray[np.float64], out_lead: NDArray[np.float64], out_lift: NDArray[np.float64],
+) -> None:
+    """Every point of one profile by the nonlinear solver (arrays indexed speed, spacing,
+    set, contact); the same statistics as :func:`pitchroll.nonlinear.simulate` reports."""
+    from pitchroll.nonlinear import simulate
+
+    for iv, speed in enumerate(speeds):
+        for isp, spacing in enumerate(spacings):
+            for i, v in enumerate(vehicles):
+                r = simulate(profile, v, model, speed, spacing_m=spacing, boundary=boundary,
+                             lead_in_m=lead_in_m, histories=False)
+                out_f[iv, isp, i] = r.force_std_N
+                out_r[iv, isp, i] = r.rate_std_N_per_s
+                out_lead[iv, isp, i] = r.lead_in_m
+                assert r.lift_off_fraction is not None
+                out_lift[iv, isp, i] = r.lift_off_fraction
+                bar.update(1)
 
 
 def _check_band(notes: list[str], st: Any, vehicles: Sequence[Vehicle], model: str,

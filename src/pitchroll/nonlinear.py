@@ -272,62 +272,18 @@ def vehicle_system(vehicle: Vehicle, model: str) -> ContactSystem:
 
 # ---------------------------------------------------------------------------- compiled loop
 @njit(cache=True)
-def _forces(q, v, AK, AC, P, G, kt, ct, W, z, zd, f, a, x):
-    """Would-be tire forces x, total forces f = max(0, x) (the contact law) and the
-    accelerations a of Eq N1, for the state (q, v) and the road z, zd under each tire."""
-    n = q.size
-    nc = W.size
-    for j in range(nc):
-        y = 0.0
-        yd = 0.0
-        for i in range(n):
-            y += G[j, i] * q[i]
-            yd += G[j, i] * v[i]
-        x[j] = W[j] + kt[j] * (z[j] - y) + ct[j] * (zd[j] - yd)
-        f[j] = x[j] if x[j] > 0.0 else 0.0
-    for i in range(n):
-        s = 0.0
-        for k in range(n):
-            s -= AK[i, k] * q[k] + AC[i, k] * v[k]
-        for j in range(nc):
-            s += P[i, j] * (f[j] - W[j])
-        a[i] = s
-
-
-@njit(cache=True)
-def _rk4(q, v, AK, AC, P, G, kt, ct, W, z0, zd0, z1, zd1, z2, zd2, dt, k1, wk, f, x):
-    """One classical RK4 step of length dt from (q, v), whose acceleration k1 is given, with
-    the road z0/zd0 at its start, z1/zd1 at its middle, z2/zd2 at its end; in place."""
-    n = q.size
-    qs, vs, k2, k3, k4, v2, v3 = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5], wk[6]
-    half = 0.5 * dt
-    for i in range(n):
-        qs[i] = q[i] + half * v[i]
-        vs[i] = v[i] + half * k1[i]
-        v2[i] = vs[i]
-    _forces(qs, vs, AK, AC, P, G, kt, ct, W, z1, zd1, f, k2, x)
-    for i in range(n):
-        qs[i] = q[i] + half * v2[i]
-        vs[i] = v[i] + half * k2[i]
-        v3[i] = vs[i]
-    _forces(qs, vs, AK, AC, P, G, kt, ct, W, z1, zd1, f, k3, x)
-    for i in range(n):
-        qs[i] = q[i] + dt * v3[i]
-        vs[i] = v[i] + dt * k3[i]
-    _forces(qs, vs, AK, AC, P, G, kt, ct, W, z2, zd2, f, k4, x)
-    sixth = dt / 6.0
-    for i in range(n):
-        q[i] += sixth * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + vs[i])
-        v[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-
-
-@njit(cache=True)
 def _hermite(z0, z1, z2, d0, d1, d2, h, t, out, dout):
     """The quintic through the road's values z and slopes d at 0, h/2 and h, and its slope,
     evaluated at t (Newton form on the doubled nodes 0, 0, h/2, h/2, h, h), per contact."""
     nodes = np.array([0.0, 0.0, 0.5 * h, 0.5 * h, h, h])
+    c = np.empty(6)
     for j in range(z0.size):
-        c = np.array([z0[j], z0[j], z1[j], z1[j], z2[j], z2[j]])
+        c[0] = z0[j]
+        c[1] = z0[j]
+        c[2] = z1[j]
+        c[3] = z1[j]
+        c[4] = z2[j]
+        c[5] = z2[j]
         slope = (d0[j], d1[j], d2[j])
         for order in range(1, 6):
             for i in range(5, order - 1, -1):
@@ -359,24 +315,67 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
     n_period = zdd.shape[0]
     per_sample = 2 * substeps
     record_states = q_out.shape[1] > 0
-    f = np.empty(nc)
-    x = np.empty(nc)
+    f = np.empty(nc)  # total tire forces at (q, v)
+    x = np.empty(nc)  # would-be tire forces at (q, v)
+    acc = np.empty(n)  # accelerations at (q, v)
     x0 = np.empty(nc)
-    fs = np.empty(nc)
-    xs = np.empty(nc)
-    k1 = np.empty(n)
-    k1_0 = np.empty(n)
+    acc0 = np.empty(n)
     q0 = np.empty(n)
     v0 = np.empty(n)
-    wk = np.empty((7, n))
+    qs = np.empty(n)
+    vs = np.empty(n)
+    fs = np.empty(nc)
+    xs = np.empty(nc)
+    kv = np.empty((4, n))  # stage velocities
+    ka = np.empty((4, n))  # stage accelerations
+    road = np.empty((3, nc))  # the road at a piece's start, middle and end
+    droad = np.empty((3, nc))
     za = np.empty(nc)
     zda = np.empty(nc)
     zb = np.empty(nc)
     zdb = np.empty(nc)
     zc = np.empty(nc)
     zdc = np.empty(nc)
+
+    def evaluate(qq, vv, zz, zzd, f_out, a_out, x_out):  # type: ignore[no-untyped-def]
+        # Eq N1 with the contact law: would-be and total tire forces, accelerations
+        for j in range(nc):
+            y = 0.0
+            yd = 0.0
+            for i in range(n):
+                y += G[j, i] * qq[i]
+                yd += G[j, i] * vv[i]
+            x_out[j] = W[j] + kt[j] * (zz[j] - y) + ct[j] * (zzd[j] - yd)
+            f_out[j] = x_out[j] if x_out[j] > 0.0 else 0.0
+        for i in range(n):
+            s = 0.0
+            for k in range(n):
+                s -= AK[i, k] * qq[k] + AC[i, k] * vv[k]
+            for j in range(nc):
+                s += P[i, j] * (f_out[j] - W[j])
+            a_out[i] = s
+
+    def step(dt):  # type: ignore[no-untyped-def]
+        # one RK4 step of (q, v) over dt, acc holding the start's accelerations, the road
+        # in `road`/`droad` at the step's start, middle and end
+        for i in range(n):
+            kv[0, i] = v[i]
+            ka[0, i] = acc[i]
+        for stage in range(1, 4):
+            c = 0.5 * dt if stage < 3 else dt
+            for i in range(n):
+                qs[i] = q[i] + c * kv[stage - 1, i]
+                vs[i] = v[i] + c * ka[stage - 1, i]
+                kv[stage, i] = vs[i]
+            evaluate(qs, vs, road[1 if stage < 3 else 2], droad[1 if stage < 3 else 2],
+                     fs, ka[stage], xs)
+        sixth = dt / 6.0
+        for i in range(n):
+            q[i] += sixth * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
+            v[i] += sixth * (ka[0, i] + 2.0 * ka[1, i] + 2.0 * ka[2, i] + ka[3, i])
+
     m_first = (start % n_period) * per_sample
-    _forces(q, v, AK, AC, P, G, kt, ct, W, z[m_first], zd[m_first], f, k1, x)
+    evaluate(q, v, z[m_first], zd[m_first], f, acc, x)
     for r in range(n_run):
         s = (start + r) % n_period
         base = s * per_sample
@@ -386,7 +385,7 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
             m2 = m0 + 2
             if m2 >= n_fine:
                 m2 -= n_fine
-            # (f, k1, x) hold the evaluation at (q, v) and the road at m0
+            # (f, acc, x) hold the evaluation at (q, v) and the road at m0
             if sub == 0 and r >= n_skip:
                 col = r - n_skip
                 for j in range(nc):
@@ -396,7 +395,7 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
                         ydd = 0.0
                         for i in range(n):
                             yd += G[j, i] * v[i]
-                            ydd += G[j, i] * k1[i]
+                            ydd += G[j, i] * acc[i]
                         rate[j, col] = kt[j] * (zd[m0, j] - yd) + ct[j] * (zdd[s, j] - ydd)
                     else:
                         rate[j, col] = 0.0
@@ -407,38 +406,60 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
             for i in range(n):
                 q0[i] = q[i]
                 v0[i] = v[i]
-                k1_0[i] = k1[i]
+                acc0[i] = acc[i]
             for j in range(nc):
                 x0[j] = x[j]
-            _rk4(q, v, AK, AC, P, G, kt, ct, W, z[m0], zd[m0], z[m1], zd[m1], z[m2], zd[m2],
-                 h_sub, k1, wk, fs, xs)
-            _forces(q, v, AK, AC, P, G, kt, ct, W, z[m2], zd[m2], f, k1, x)
-            if not split:
-                continue
-            tau = h_sub
-            for j in range(nc):
-                if (x0[j] > 0.0) != (x[j] > 0.0):
-                    t = h_sub * x0[j] / (x0[j] - x[j])  # the crossing, linearly
-                    if t < tau:
-                        tau = t
-            if tau >= h_sub:
-                continue
-            tau = min(max(tau, 1e-3 * h_sub), (1.0 - 1e-3) * h_sub)
-            for i in range(n):
-                q[i] = q0[i]
-                v[i] = v0[i]
-            # first piece: 0 .. tau
-            _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, 0.5 * tau, za, zda)
-            _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, tau, zb, zdb)
-            _rk4(q, v, AK, AC, P, G, kt, ct, W, z[m0], zd[m0], za, zda, zb, zdb, tau, k1_0,
-                 wk, fs, xs)
-            # second piece: tau .. h_sub
-            _forces(q, v, AK, AC, P, G, kt, ct, W, zb, zdb, fs, k1, xs)
-            _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, 0.5 * (tau + h_sub),
-                     zc, zdc)
-            _rk4(q, v, AK, AC, P, G, kt, ct, W, zb, zdb, zc, zdc, z[m2], zd[m2], h_sub - tau,
-                 k1, wk, fs, xs)
-            _forces(q, v, AK, AC, P, G, kt, ct, W, z[m2], zd[m2], f, k1, x)
+                road[0, j] = z[m0, j]
+                road[1, j] = z[m1, j]
+                road[2, j] = z[m2, j]
+                droad[0, j] = zd[m0, j]
+                droad[1, j] = zd[m1, j]
+                droad[2, j] = zd[m2, j]
+            dt = h_sub
+            for piece in range(3):
+                if piece == 1:
+                    # a tire left or touched the road in this step: redo it as two steps
+                    # meeting at the crossing (linear in the would-be force)
+                    tau = h_sub
+                    for j in range(nc):
+                        if (x0[j] > 0.0) != (x[j] > 0.0):
+                            t = h_sub * x0[j] / (x0[j] - x[j])
+                            if t < tau:
+                                tau = t
+                    if tau >= h_sub:
+                        break
+                    tau = min(max(tau, 1e-3 * h_sub), (1.0 - 1e-3) * h_sub)
+                    _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, 0.5 * tau,
+                             za, zda)
+                    _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, tau, zb, zdb)
+                    _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub,
+                             0.5 * (tau + h_sub), zc, zdc)
+                    for i in range(n):
+                        q[i] = q0[i]
+                        v[i] = v0[i]
+                        acc[i] = acc0[i]
+                    for j in range(nc):
+                        road[1, j] = za[j]
+                        road[2, j] = zb[j]
+                        droad[1, j] = zda[j]
+                        droad[2, j] = zdb[j]
+                    dt = tau
+                elif piece == 2:
+                    for j in range(nc):
+                        road[0, j] = zb[j]
+                        road[1, j] = zc[j]
+                        road[2, j] = z[m2, j]
+                        droad[0, j] = zdb[j]
+                        droad[1, j] = zdc[j]
+                        droad[2, j] = zd[m2, j]
+                    evaluate(q, v, road[0], droad[0], fs, acc, xs)
+                    dt = h_sub - dt
+                step(dt)
+                if piece == 1:
+                    continue
+                evaluate(q, v, z[m2], zd[m2], f, acc, x)
+                if not split or piece == 2:
+                    break
 
 
 # ---------------------------------------------------------------------------- road input

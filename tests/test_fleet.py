@@ -69,7 +69,7 @@ def quarter_force_lsim(profile: RoadProfile, speed_m_s: float) -> tuple[np.ndarr
     c = np.array([[0, 0, -k2, -c2]])
     d = np.array([[k2, c2]])
     x = profile.distance_m
-    fine = np.arange(x[0], x[-1], DX / 20)
+    fine = np.arange(290.0, 340.0, DX / 20)  # from rest on the flat before the bump at 300 m
     z = np.interp(fine, x, profile.elevation_m[0])
     zdot = np.gradient(z, fine) * speed_m_s
     _, force, _ = lsim((a, b, c, d), np.column_stack([z, zdot]), (fine - fine[0]) / speed_m_s)
@@ -421,3 +421,56 @@ def test_wim_outside_the_map_refused(smooth_road: RoadProfile) -> None:
     fr = run(smooth_road, [(SEED, "quarter", None, 80.0, 1.0)])
     with pytest.raises(OptionError, match="--at"):
         wim.wim_assessment(fr, 5000.0)
+
+
+# ------------------------------------------------------------------ whole vehicles
+def _whole(name: str):  # type: ignore[no-untyped-def]
+    assembly = pytest.importorskip("pitchroll.assembly")
+    pytest.importorskip("pitchroll.multibody")
+    if name not in assembly.preset_names():
+        pytest.skip(f"no whole-vehicle preset {name}")
+    return assembly.load_whole_vehicle(name)
+
+
+def test_whole_vehicle_bump_every_axle_peaks_just_after_the_bump() -> None:
+    truck = _whole("vbi2d-2a3-3d")
+    road = bump_road(x0=300.0, n=12000)
+    fr = run(road, [(truck, "vehicle", None, 80.0, 1.0)])
+    loads = fr.passages[0].loads
+    assert len(set(loads.offset_m)) == 5 and set(loads.track) == {1, 2}
+    for w in range(loads.load_N.shape[0]):
+        peak = loads.x_m[np.argmax(loads.load_N[w])]
+        # just after x0 for every axle (not at x0 + x_w): within a quarter wheel-hop wavelength
+        assert 300.0 < peak < 300.0 + 0.25 * (80 / 3.6) / 8.0, (loads.labels[w], peak)
+
+
+def test_whole_vehicle_mean_load_and_groups(smooth_road: RoadProfile) -> None:
+    truck = _whole("vbi2d-2a3-3d")
+    fr = run(smooth_road, [(truck, "vehicle", None, 80.0, 2.0)])
+    p = fr.passages[0]
+    np.testing.assert_allclose(p.loads.load_N.mean(axis=1), p.loads.static_load_N, rtol=1e-10)
+    a = wim.wim_assessment(fr, 500.0, half_width_m=5.0)
+    assert list(a.per_type["fleet"]["group_error"]) == ["tridem"]
+    i = round(500.0 / DX) - p.loads.first_index
+    tri = [w for w, off in enumerate(p.loads.offset_m) if off > 10.0]
+    expected = p.loads.load_N[tri, i].sum() / p.loads.static_load_N[tri].sum() - 1
+    assert a.per_type["fleet"]["group_error"]["tridem"]["mean"] == pytest.approx(expected,
+                                                                                 rel=1e-12)
+    gvw = p.loads.load_N[:, i].sum() / p.loads.static_load_N.sum() - 1
+    assert a.per_type["fleet"]["gvw_error"]["mean"] == pytest.approx(gvw, rel=1e-12)
+
+
+def test_whole_vehicle_fleet_file_and_payload(tmp_path: Path, smooth_road: RoadProfile) -> None:
+    truck = _whole("vbi2d-2a3-3d")
+    text = GOOD + '\n[[fleet.vehicle]]\nvehicle = "vbi2d-2a3-3d"\ncount = 10\n' \
+        'payload = [1.5]\nspeed_kmh = [70.0]\n'
+    fl = fleet.load_fleet(write(tmp_path, text))
+    entry = fl.entries[1]
+    assert entry.model == "vehicle"
+    r = fleet.solve_case(smooth_road, entry, entry.cases[0], footprint_m=0.0)
+    heaviest = max(b.mass for b in truck.body)
+    added = heaviest * 0.6 * 0.5 * 9.80665  # 60 % of the heaviest body is payload, x 1.5
+    assert r.static_load_N.sum() == pytest.approx(truck.weight_N + added, rel=1e-9)
+    with pytest.raises(VehicleError, match=r"fleet.vehicle\[2\].model"):
+        fleet.load_fleet(write(tmp_path, text.replace('count = 10', 'model = "axle"\n'
+                                                      'count = 10')))

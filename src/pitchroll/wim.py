@@ -154,7 +154,7 @@ class WimAssessment:
     def table(self) -> str:
         """A readable summary (errors in %)."""
         lines = [f"WIM site at {self.at_m:.2f} m on {self.source}", f"note: {WIM_NOTE}", "",
-                 f"{'type':<32} {'quantity':<12} {'mean %':>8} {'std %':>8} "
+                 f"{'type':<28} {'quantity':<20} {'mean %':>8} {'std %':>8} "
                  f"{'95 % interval %':>18}"]
         for name, block in self.per_type.items():
             for key in ("axle_ratio", "gvw_error", *sorted(block.get("group_error", {}))):
@@ -164,7 +164,7 @@ class WimAssessment:
                 label = "axle load" if key == "axle_ratio" else (
                     "GVW" if key == "gvw_error" else key)
                 lines.append(
-                    f"{name[:32]:<32} {label:<12} {100 * (s['mean'] - shift):>8.2f} "
+                    f"{name[:28]:<28} {label[:20]:<20} {100 * (s['mean'] - shift):>8.2f} "
                     f"{100 * s['std']:>8.2f} "
                     f"{100 * (s['p2_5'] - shift):>8.2f} .. {100 * (s['p97_5'] - shift):>6.2f}")
         d = self.to_dict()
@@ -242,11 +242,17 @@ def wim_assessment(run: FleetRun, at_m: float,
             "gvw_error": _stats(np.array([s["gvw_error"][j] for s in members]), w),
             "group_error": {},
         }
-        group_names = sorted({g for s in members for g in s["group_error"]})
-        for g in group_names:
-            vals = np.array([s["group_error"][g][j] for s in members if g in s["group_error"]])
-            gw = np.array([s["weight"] for s in members if g in s["group_error"]])
-            block["group_error"][g] = _stats(vals, gw)
+        # per type each group by its axles; for the fleet every group of a kind pooled
+        pooled: dict[str, tuple[list[float], list[float]]] = {}
+        for s in members:
+            for g, err in s["group_error"].items():
+                name = g.split(" (")[0] if key == "fleet" else g
+                vals, gw = pooled.setdefault(name, ([], []))
+                vals.append(float(err[j]))
+                gw.append(s["weight"])
+        for name in sorted(pooled):
+            vals, gw = pooled[name]
+            block["group_error"][name] = _stats(np.array(vals), np.array(gw))
         per_type[key] = block
     w = np.array([s["weight"] for s in samples])
     w = w / w.sum()

@@ -46,7 +46,7 @@ def test_class_recovered(class_c: RoadProfile) -> None:
     fit = rg.iso8608_fit(rg.psd(class_c))
     np.testing.assert_allclose(fit.gd_n0_m3, 256e-6, rtol=GD0_RTOL)
     np.testing.assert_allclose(fit.waviness, 2.0, atol=W_ATOL)
-    assert fit.iso_class == ("C", "C")
+    assert fit.iso_class == ("C", "C") and fit.quality == ("ok", "ok")
 
 
 @pytest.mark.parametrize(("gd0", "w", "seed"), [(1e-4, 2.5, 7), (2e-3, 1.8, 8)])
@@ -134,3 +134,60 @@ def test_bad_grid() -> None:
         sy.synthesize(100.0, 0.0, iso_class="A")
     with pytest.raises(OptionError, match="at least 16"):
         sy.synthesize(0.5, 0.1, iso_class="A")
+
+
+# ------------------------------------------- ISO 8608: honest classes of known roads
+@pytest.mark.parametrize(
+    ("letter", "w", "seed"),
+    [("A", 2.0, 11), ("B", 2.0, 12), ("D", 2.0, 13), ("E", 1.6, 14), ("F", 2.4, 15),
+     ("G", 2.0, 16), ("H", 2.0, 17)],
+)  # fmt: skip
+def test_known_class_and_waviness_classified(letter: str, w: float, seed: int) -> None:
+    """A road made with the class's G_d(n_0) (its geometric centre, a factor 2 from either
+    boundary) and a w within 0.5 of 2 comes back as that class, quality ok."""
+    road = sy.synthesize(
+        3000.0, 0.1, gd_n0_m3=rg.iso8608_gd_n0(letter), waviness=w, seed=seed,
+        coherence="independent",
+    )  # fmt: skip
+    fit = rg.iso8608_fit(rg.psd(road))
+    assert fit.iso_class == (letter, letter), fit.describe(0)
+    assert fit.quality == ("ok", "ok")
+    np.testing.assert_allclose(fit.waviness, w, atol=W_ATOL)
+    assert fit.band_cycles_per_m[0] < 0.1 < fit.band_cycles_per_m[1]
+
+
+@pytest.mark.parametrize(("w", "seed"), [(1.0, 21), (3.0, 22)])
+def test_waviness_far_from_two_not_classifiable(w: float, seed: int) -> None:
+    road = sy.synthesize(3000.0, 0.1, iso_class="C", waviness=w, seed=seed)
+    fit = rg.iso8608_fit(rg.psd(road))
+    np.testing.assert_allclose(fit.waviness, w, atol=W_ATOL)
+    assert fit.iso_class == (None, None)
+    assert fit.quality == ("not classifiable",) * 2
+    assert fit.reasons == (("|w - 2| > 0.5",),) * 2  # the only rule it breaks
+    assert fit.nominal_class == ("C", "C")  # the level alone is still right
+
+
+def test_short_record_not_classifiable() -> None:
+    """25 m: the Welch estimate is reliable only above 3 / 25 m = 0.12 cycles/m, so the
+    level at n_0 = 0.1 cycles/m would be an extrapolation, whatever the road."""
+    road = sy.synthesize(25.0, 0.05, iso_class="C", seed=5)
+    fit = rg.iso8608_fit(rg.psd(road))
+    assert fit.iso_class == (None, None)
+    for reasons in fit.reasons:
+        assert "n_0 outside the fit band: G_d(n_0) extrapolated (record too short)" in reasons
+
+
+def test_coarse_record_not_classifiable() -> None:
+    """5 m spacing: Nyquist 0.1 cycles/m, the usable range ends at 0.08, below n_0."""
+    road = sy.synthesize(20_000.0, 5.0, iso_class="C", seed=6)
+    fit = rg.iso8608_fit(rg.psd(road, segment_m=2000.0))
+    assert fit.iso_class == (None, None)
+    assert any("spacing too coarse" in r for r in fit.reasons[0])
+
+
+@pytest.mark.parametrize(
+    ("length", "dx"), [(1e8, 1e-4), (100.0, 1e-9), (1e8, 1e-300), (1e300, 1e-300)]
+)
+def test_too_many_samples_refused_before_allocating(length: float, dx: float) -> None:
+    with pytest.raises(OptionError, match="limit is 16777216 samples per track"):
+        sy.synthesize(length, dx, iso_class="C")

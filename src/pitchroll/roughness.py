@@ -571,16 +571,21 @@ class PSDResult:
     segment_m : float
         Welch segment length used [m].
     track_names : tuple of str
+    n_averages : int, optional
+        Number of (half-overlapping) Welch segments averaged; None if not known.
     """
 
     n_cycles_per_m: NDArray[np.float64]
     gd_m3: NDArray[np.float64]
     segment_m: float
     track_names: tuple[str, ...]
+    n_averages: int | None = None
 
 
 #: The profile length is split into at least this many Welch segments for coherence.
 MIN_COHERENCE_SEGMENTS = 8
+#: ... and into at least this many for the PSD (7 half-overlapping segments averaged).
+MIN_PSD_SEGMENTS = 4
 
 
 def _welch_nperseg(profile: RoadProfile, segment_m: float | None) -> int:
@@ -601,11 +606,16 @@ def psd(profile: RoadProfile, *, segment_m: float | None = None) -> PSDResult:
     ----------
     profile : RoadProfile
     segment_m : float, optional
-        Welch segment length [m]; default 200 m or the whole profile if shorter.
-        The lowest meaningful frequency is a few times 1 / segment_m.
+        Welch segment length [m]; default 200 m, or a quarter of the profile if that
+        is shorter (:data:`MIN_PSD_SEGMENTS`), so that at least 7 half-overlapping
+        segments are averaged: a single periodogram scatters by a factor of about 2.7
+        (r.m.s. 0.56 decades) per bin. The lowest meaningful frequency is a few times
+        1 / segment_m.
     """
     from scipy import signal
 
+    if segment_m is None:
+        segment_m = min(DEFAULT_WELCH_SEGMENT_M, profile.length_m / MIN_PSD_SEGMENTS)
     nperseg = _welch_nperseg(profile, segment_m)
     n, g = signal.welch(
         profile.elevation_m,
@@ -621,6 +631,8 @@ def psd(profile: RoadProfile, *, segment_m: float | None = None) -> PSDResult:
         gd_m3=np.atleast_2d(g)[:, 1:],
         segment_m=nperseg * profile.dx_m,
         track_names=profile.track_names,
+        # scipy's Welch: noverlap = nperseg // 2, segments that fit whole
+        n_averages=(profile.n_samples - nperseg // 2) // (nperseg - nperseg // 2),
     )
 
 
@@ -670,6 +682,9 @@ ISO8608_MIN_BAND_RATIO = 10.0
 #: Largest r.m.s. scatter of the band levels about the fitted line [decades]: log10(2),
 #: half the width of a class (a factor 4).
 ISO8608_MAX_RESIDUAL_DEX = math.log10(2.0)
+#: Fewest Welch segments averaged for a class [-] (a single periodogram scatters by a
+#: factor of about 2.7 per bin).
+ISO8608_MIN_AVERAGES = 3
 #: Below this r.m.s. elevation in the fit band the track is flat [m] (1 nm: no profiler
 #: resolves it; it is the rounding of the stored numbers, e.g. 1e-13 m on 583 m heights).
 FLAT_RMS_M = 1e-9
@@ -768,7 +783,11 @@ class ISOFit:
 
 
 def _fit_quality(
-    waviness: float, residual_dex: float, band: tuple[float, float], usable: tuple[float, float]
+    waviness: float,
+    residual_dex: float,
+    band: tuple[float, float],
+    usable: tuple[float, float],
+    n_averages: int | None,
 ) -> tuple[str, ...]:
     """The rules of :func:`iso8608_fit` a fit breaks, one short clause each."""
     reasons = []
@@ -782,6 +801,8 @@ def _fit_quality(
         reasons.append(f"n_0 outside the fit band: G_d(n_0) extrapolated ({why})")
     if not residual_dex <= ISO8608_MAX_RESIDUAL_DEX:
         reasons.append(f"scatter > {ISO8608_MAX_RESIDUAL_DEX:.2f} decades")
+    if n_averages is not None and n_averages < ISO8608_MIN_AVERAGES:
+        reasons.append(f"PSD from {n_averages} Welch segment(s), < {ISO8608_MIN_AVERAGES}")
     return tuple(reasons)
 
 
@@ -815,7 +836,15 @@ def iso8608_fit(
       30 m has no reliable content at n_0 with the default segments);
     - the band levels scatter more than ``log10 2`` decades (r.m.s., half a class
       width) about the line (:data:`ISO8608_MAX_RESIDUAL_DEX`): the PSD is not the
-      straight line a class describes, or its estimate too noisy.
+      straight line a class describes, or its estimate too noisy;
+    - the PSD averages fewer than 3 Welch segments (:data:`ISO8608_MIN_AVERAGES`;
+      only when the caller chose a long segment: :func:`psd`'s default averages 7 or
+      more): each band level then scatters by a factor of 2 or more.
+
+    Checked on synthetic roads (``benchmarks/iso8608_classification.py``,
+    ``docs/roughness.md``): of 10,000 tracks at class centres, 30 m to 3 km long,
+    w = 1, 1.6, 2, 2.4 and 3, one came out in a wrong class (120 m, w = 2); every
+    other was right or not classifiable, and all with w = 1 or 3 not classifiable.
 
     A track whose PSD holds less than :data:`FLAT_RMS_M` r.m.s. in the usable range is
     ``"flat"`` (G_d(n_0) = 0, w undefined): a constant or linear profile.
@@ -867,7 +896,11 @@ def iso8608_fit(
     quality: list[str] = []
     reasons: list[tuple[str, ...]] = []
     for t in range(gd0.size):
-        why = () if flat[t] else _fit_quality(float(w[t]), float(residual[t]), band, usable)
+        why = (
+            ()
+            if flat[t]
+            else _fit_quality(float(w[t]), float(residual[t]), band, usable, spectrum.n_averages)
+        )
         quality.append("flat" if flat[t] else "not classifiable" if why else "ok")
         reasons.append(why)
     nominal = tuple(None if f else iso8608_class(float(g)) for f, g in zip(flat, gd0, strict=True))

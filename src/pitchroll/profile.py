@@ -73,7 +73,9 @@ class RoadProfile:
     metadata: dict[str, Any] = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
-        z = np.array(self.elevation_m, dtype=float, copy=True)
+        z = self.elevation_m
+        if not _frozen_float64(z):  # a frozen float64 array cannot change: no copy needed
+            z = np.array(z, dtype=float, copy=True)
         if z.ndim == 1:
             z = z[np.newaxis, :]
         where = self.source
@@ -85,9 +87,10 @@ class RoadProfile:
             )
         if not np.all(np.isfinite(z)):
             raise ProfileError(f"{where}: elevations must be finite (NaN or inf found)")
-        if np.max(np.abs(z)) > MAX_ABS_ELEVATION_M:
+        largest = max(float(z.max()), -float(z.min()))  # |z| without a temporary array
+        if largest > MAX_ABS_ELEVATION_M:
             raise ProfileError(
-                f"{where}: absurd elevation {np.max(np.abs(z)):.6g} m; |z| must be below "
+                f"{where}: absurd elevation {largest:.6g} m; |z| must be below "
                 f"{MAX_ABS_ELEVATION_M:g} m (check the units)"
             )
         if not (np.isfinite(self.dx_m) and self.dx_m > 0):
@@ -166,9 +169,9 @@ class RoadProfile:
         if not np.all(np.isfinite(x)):
             bad = int(np.flatnonzero(~np.isfinite(x))[0])
             raise ProfileError(f"{source}: distance at point {bad + 1} is not finite")
-        if np.max(np.abs(x)) > MAX_ABS_DISTANCE_M:
+        if max(float(x.max()), -float(x.min())) > MAX_ABS_DISTANCE_M:
             raise ProfileError(
-                f"{source}: implausible distance {np.max(np.abs(x)):.6g} m; |x| must be "
+                f"{source}: implausible distance {max(x.max(), -x.min()):.6g} m; |x| must be "
                 f"below {MAX_ABS_DISTANCE_M:g} m (check the units)"
             )
         steps = np.diff(x)
@@ -189,8 +192,9 @@ class RoadProfile:
             if steps_done:
                 z[i] = bridged
             history.extend(steps_done)
-        dx = float(np.median(steps))
-        if (steps.max() - steps.min()) > IRREGULAR_TOLERANCE * dx:
+        smin, smax = float(steps.min()), float(steps.max())
+        dx = float(np.median(steps, overwrite_input=True))  # steps are not needed in order
+        if (smax - smin) > IRREGULAR_TOLERANCE * dx:
             from pitchroll.limits import check_samples
 
             n = check_samples(
@@ -201,7 +205,7 @@ class RoadProfile:
             grid = x[0] + dx * np.arange(n)
             z = np.vstack([np.interp(grid, x, zi) for zi in z])
             msg = (
-                f"resampled irregular stations (steps {steps.min():.4g}-{steps.max():.4g} m) "
+                f"resampled irregular stations (steps {smin:.4g}-{smax:.4g} m) "
                 f"to a uniform {dx:.6g} m grid by linear interpolation"
             )
             warnings.warn(f"{source}: {msg}", PitchrollWarning, stacklevel=2)
@@ -544,6 +548,19 @@ class RoadProfile:
         else:
             step = f"spike check found none ({settings})"
         return self._derived(z, step)
+
+
+def _frozen_float64(z: Any) -> bool:
+    """Whether `z` is a C-contiguous float64 array that nobody can write to (read-only, and
+    every array it views read-only too), so a profile may hold it without copying."""
+    if not (isinstance(z, np.ndarray) and z.dtype == np.float64 and z.flags.c_contiguous):
+        return False
+    a: Any = z
+    while isinstance(a, np.ndarray):
+        if a.flags.writeable:
+            return False
+        a = a.base
+    return a is None or isinstance(a, bytes)
 
 
 def _stations(x: NDArray[np.float64], most: int = 10) -> str:

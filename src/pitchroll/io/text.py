@@ -86,7 +86,7 @@ def read_text(
     complete = len(head) + (3 if bom else 0) >= size
     lines, offsets = _head_lines(head, complete)
     header, first_data, delimiter = _layout(lines)
-    table: NDArray[np.float64] | None = None
+    table: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
     decimal_comma = False
     if first_data is not None:
         start = offsets[first_data] + (3 if bom else 0)
@@ -95,11 +95,13 @@ def read_text(
             decimal_comma = _has_decimal_comma(p, start)
         if ncol in (2, 3):
             avg = max(1.0, (offsets[-1] - offsets[first_data]) / max(1, len(lines) - first_data))
-            table = _fast_table(p, start, size, ncol, delimiter, decimal_comma, avg)
+            table = _fast_table(p, start, size, ncol, delimiter, decimal_comma,
+                                min(avg, _tail_bytes_per_row(p, size)))
     if table is None:
         table, header, decimal_comma = _careful_table(p, delimiter)
-    return _to_profile(p, table, header, table.shape[0], units, distance_units,
-                       max_gap_samples, decimal_comma)
+    x, z = table
+    del table
+    return _to_profile(p, x, z, header, units, distance_units, max_gap_samples, decimal_comma)
 
 
 def _head_lines(head: bytes, complete: bool) -> tuple[list[str], list[int]]:
@@ -116,6 +118,23 @@ def _head_lines(head: bytes, complete: bool) -> tuple[list[str], list[int]]:
         lines.append(_decode(head[pos:]))
         offsets.append(len(head))
     return lines, offsets
+
+
+def _tail_bytes_per_row(p: Path, size: int) -> float:
+    """Mean line length of the file's last 64 KiB [bytes] (later rows are usually the
+    longest: more digits in the distance), to size the table from the file size."""
+    with open(p, "rb") as fh:
+        fh.seek(max(0, size - SNIFF_BYTES))
+        tail = fh.read()
+    return max(1.0, len(tail) / max(1, tail.count(b"\n") or tail.count(b"\r")))
+
+
+def _freeze(a: NDArray[np.float64]) -> None:
+    """Make `a` and every array it views read-only (they are the reader's own)."""
+    b: object = a
+    while isinstance(b, np.ndarray):
+        b.setflags(write=False)
+        b = b.base
 
 
 def _decode(raw: bytes) -> str:
@@ -275,9 +294,9 @@ def _fast_table(
     delimiter: str | None,
     decimal_comma: bool,
     bytes_per_row: float,
-) -> NDArray[np.float64] | None:
-    """The data as an (ncol, n) float64 table via pyarrow's streaming CSV reader, or None
-    when pyarrow cannot take the file (the careful parser then reports why)."""
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The distances (n,) and elevations (ncol - 1, n) via pyarrow's streaming CSV reader,
+    or None when pyarrow cannot take the file (the careful parser then reports why)."""
     import pyarrow as pa
     import pyarrow.csv as pacsv
 
@@ -293,9 +312,12 @@ def _fast_table(
         strings_can_be_null=False,
         quoted_strings_can_be_null=False,
     )
-    estimate = int((size - start) / bytes_per_row * 1.02) + 64
+    # an overestimate costs address space only (pages never written are never resident);
+    # an underestimate costs a copy when the table grows
+    estimate = int((size - start) / bytes_per_row * 1.05) + 64
     capacity = min(max(estimate, 64), MAX_SAMPLES_PER_TRACK + 1)
-    table = np.empty((ncol, capacity))
+    xs = np.empty(capacity)  # untouched pages cost nothing: an overestimate is free
+    zs = np.empty((ncol - 1, capacity))
     n = 0
     try:
         with open(p, "rb") as fh:
@@ -303,23 +325,47 @@ def _fast_table(
             cleaned = _Cleaned(fh, delimiter, decimal_comma)
             reader = pacsv.open_csv(io.BufferedReader(cleaned, BLOCK_BYTES),
                                     read_options=read_options, parse_options=parse_options,
-                                    convert_options=convert_options)
+                                    convert_options=convert_options,
+                                    # malloc, not pyarrow's caching pool: freed blocks go back
+                                    memory_pool=pa.system_memory_pool())
             for batch in reader:
                 rows = batch.num_rows
-                if n + rows > table.shape[1]:
+                if n + rows > xs.size:
                     check_samples(n + rows, f"{p}: the table", ProfileError)
-                    grown = np.empty((ncol, max(n + rows, int(1.25 * table.shape[1]))))
-                    grown[:, :n] = table[:, :n]
-                    table = grown
+                    grow = max(n + rows, int(1.25 * xs.size))
+                    xs = np.concatenate([xs[:n], np.empty(grow - n)])
+                    zs = np.concatenate([zs[:, :n], np.empty((ncol - 1, grow - n))], axis=1)
                 for j in range(ncol):
-                    table[j, n : n + rows] = batch.column(j).to_numpy(zero_copy_only=False)
+                    column = batch.column(j)
+                    # a view of pyarrow's buffer when nothing is missing; NaN for nulls
+                    values = (
+                        np.frombuffer(column.buffers()[1], dtype=np.float64,
+                                      count=len(column), offset=8 * column.offset)
+                        if column.null_count == 0
+                        else column.to_numpy(zero_copy_only=False)
+                    )
+                    if j == 0:
+                        xs[n : n + rows] = values
+                    else:
+                        zs[j - 1, n : n + rows] = values
                 n += rows
     except (pa.ArrowException, _Fallback, ValueError, OSError):
         return None
     if n == 0:
         return None
     check_samples(n, f"{p}: the table", ProfileError)
-    return table[:, :n]
+    return xs[:n], _compact(zs, n)
+
+
+def _compact(zs: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+    """The first `n` columns of `zs` as a C-contiguous array in zs's own memory, read-only
+    (so the profile can hold it without a copy)."""
+    if n != zs.shape[1]:
+        flat = zs.reshape(-1)
+        for j in range(1, zs.shape[0]):
+            flat[j * n : (j + 1) * n] = zs[j, :n]  # numpy buffers overlapping copies
+        zs = flat[: zs.shape[0] * n].reshape(zs.shape[0], n)
+    return zs
 
 
 def _lines(p: Path) -> Iterator[tuple[int, str]]:
@@ -332,7 +378,7 @@ def _lines(p: Path) -> Iterator[tuple[int, str]]:
 
 def _careful_table(
     p: Path, delimiter: str | None
-) -> tuple[NDArray[np.float64], list[str] | None, bool]:
+) -> tuple[tuple[NDArray[np.float64], NDArray[np.float64]], list[str] | None, bool]:
     """Line by line, so that a bad line is reported with its number; empty fields are
     missing values (NaN), bridged later if the gap is short. Streamed into typed arrays
     (8 bytes a value). Returns the (ncol, n) table, the header and the decimal-comma flag.
@@ -398,10 +444,11 @@ def _careful_table(
         if header_seen:
             raise ProfileError(f"{p}: a header but no data rows")
         raise ProfileError(f"{p}: no data rows")
-    table = np.empty((ncol, len(columns[0])))
-    for j, column in enumerate(columns):
-        table[j] = np.frombuffer(column, dtype=float)
-    return table, header, bool(decimal_comma)
+    x = np.frombuffer(columns[0], dtype=float).copy()
+    z = np.empty((ncol - 1, x.size))
+    for j, column in enumerate(columns[1:]):
+        z[j] = np.frombuffer(column, dtype=float)
+    return (x, z), header, bool(decimal_comma)
 
 
 def _has_decimal_comma_lines(p: Path, first: int) -> bool:
@@ -413,15 +460,17 @@ def _has_decimal_comma_lines(p: Path, first: int) -> bool:
 
 def _to_profile(
     p: Path,
-    data: NDArray[np.float64],
+    x: NDArray[np.float64],
+    z: NDArray[np.float64],
     header: list[str] | None,
-    ncol: int,
     units: str | None,
     distance_units: str,
     max_gap_samples: int,
     decimal_comma: bool = False,
 ) -> RoadProfile:
-    """Scale the (ncol, n) table's rows to SI and build the profile."""
+    """Scale distances (n,) and elevations (n_tracks, n) to SI and build the profile (the
+    elevations are scaled in place and frozen: the profile holds them without a copy)."""
+    ncol = z.shape[0] + 1
     unit = units
     if unit is None and header is not None:
         for name in header[1:]:
@@ -435,13 +484,12 @@ def _to_profile(
             raise ProfileError(
                 f"{p}: unknown {label} '{u}'; allowed: {', '.join(UNIT_FACTORS)}"
             )
-    x = data[0]
-    z = data[1:]
     dfactor, zfactor = UNIT_FACTORS[distance_units.lower()], UNIT_FACTORS[unit]
     if dfactor != 1.0:
         x = x * dfactor
     if zfactor != 1.0:
         z *= zfactor  # in place: the table is ours
+    _freeze(z)
     names = None
     if header is not None and len(header) == ncol:
         # "left_mm" names the track "left"; the suffix is the unit, not part of the name

@@ -302,15 +302,18 @@ speed_kmh = [80.0]
 
 
 def test_example_fleet_loads() -> None:
-    fl = fleet.load_fleet(fleet.example_fleet_path())
+    fl = fleet.load_fleet(fleet.example_fleet_path(1))
     assert len(fl.entries) == 3 and fl.per == "day"
-    assert fl.entries[0].weight == pytest.approx(300.0)
-    # mean 80, std 8 at 3 Gauss-Hermite points: 80 -+ sqrt(3) 8 with weights 1/6, 2/3, 1/6
+    assert fl.entries[0].weight == pytest.approx(400.0)
+    # mean 82, std 6 at 3 Gauss-Hermite points: 82 -+ sqrt(3) 6 with weights 1/6, 2/3, 1/6
     speeds = sorted({round(c.speed_m_s * 3.6, 9) for c in fl.entries[0].cases})
-    np.testing.assert_allclose(speeds, [80 - 8 * math.sqrt(3), 80.0, 80 + 8 * math.sqrt(3)])
+    np.testing.assert_allclose(speeds, [82 - 6 * math.sqrt(3), 82.0, 82 + 6 * math.sqrt(3)])
     w = [c.weight for c in fl.entries[0].cases if c.payload_factor == 1.0]
-    np.testing.assert_allclose(sorted(w), sorted([300 * 0.8 / 6, 300 * 0.8 * 2 / 3,
-                                                  300 * 0.8 / 6]))
+    np.testing.assert_allclose(sorted(w), sorted([400 * 0.6 / 6, 400 * 0.6 * 2 / 3,
+                                                  400 * 0.6 / 6]))
+    if fleet._whole_presets():
+        two = fleet.load_fleet(fleet.example_fleet_path(2))
+        assert [e.model for e in two.entries] == ["vehicle"] * 4 + ["axle"]
 
 
 def test_contract_example_and_relative_vehicle_file(tmp_path: Path) -> None:

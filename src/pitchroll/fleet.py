@@ -581,11 +581,13 @@ def load_fleet(path: str | Path) -> Fleet:
     return fleet_from_dict(data, str(p), p.parent)
 
 
-def example_fleet_path() -> Path:
-    """The bundled example fleet (``pitchroll/data/fleets/example.toml``)."""
+def example_fleet_path(n_tracks: int = 2) -> Path:
+    """The bundled example fleet: ``data/fleets/example.toml`` (whole 3-D vehicles and the seed
+    axle, for two-track profiles) or, for one track, ``example-pitch.toml`` (pitch plane)."""
     from importlib import resources
 
-    return Path(str(resources.files("pitchroll.data").joinpath("fleets/example.toml")))
+    name = "example.toml" if n_tracks >= 2 else "example-pitch.toml"
+    return Path(str(resources.files("pitchroll.data").joinpath(f"fleets/{name}")))
 
 
 def single_vehicle_fleet(vehicle: Any, model: str, speed_m_s: float, *,

@@ -17,7 +17,8 @@ from pitchroll.commands.fleet import fleet_options, footprint_from_context
 @click.argument("profile", type=click.Path(dir_okay=True))
 @click.option("--at", "at_m", type=float, required=True, help="Chainage X of the scale [m].")
 @click.option("--fleet", "fleet_path", default=None, type=click.Path(dir_okay=False),
-              help="Fleet TOML file [default: the bundled example fleet].")
+              help="Fleet TOML file [default: the bundled example fleet; its pitch-plane "
+              "version on a one-track profile].")
 @click.option("--half-width", "half_width_m", type=float, default=100.0, show_default=True,
               help="Search X +- this distance for the best place [m].")
 @click.option("--out", "out_path", default=None, type=click.Path(dir_okay=False),
@@ -39,8 +40,8 @@ def command(profile: str, at_m: float, fleet_path: str | None, half_width_m: flo
 
     if out_path is not None and not out_path.lower().endswith(".csv"):
         raise OptionError(f"option --out: {out_path} must be a .csv file name")
-    fleet = fl.load_fleet(fleet_path or fl.example_fleet_path())
     road = read_profile_file(profile, units)
+    fleet = fl.load_fleet(fleet_path or fl.example_fleet_path(road.n_tracks))
     run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_from_context(),
                        workers=workers)
     assessment = wim.wim_assessment(run, at_m, half_width_m)

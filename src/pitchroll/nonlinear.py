@@ -337,7 +337,7 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
     zc = np.empty(nc)
     zdc = np.empty(nc)
 
-    def evaluate(qq, vv, zz, zzd, f_out, a_out, x_out):  # type: ignore[no-untyped-def]
+    def evaluate(qq, vv, zz, zzd, f_out, a_out, x_out):
         # Eq N1 with the contact law: would-be and total tire forces, accelerations
         for j in range(nc):
             y = 0.0
@@ -355,7 +355,7 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
                 s += P[i, j] * (f_out[j] - W[j])
             a_out[i] = s
 
-    def step(dt):  # type: ignore[no-untyped-def]
+    def step(dt):
         # one RK4 step of (q, v) over dt, acc holding the start's accelerations, the road
         # in `road`/`droad` at the step's start, middle and end
         for i in range(n):

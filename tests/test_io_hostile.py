@@ -276,3 +276,11 @@ def test_thousands_separator_found_by_both_paths(tmp_path: Path) -> None:
     path.write_text("x;z\n" + "".join(f"{i},5;0,{i:03d}\n" for i in range(40)) + "1.000,5;0,1\n")
     with pytest.raises(ProfileError, match=r"t\.csv, line 42: both ','"):
         read_profile(path)
+
+
+@pytest.mark.timeout(30)
+def test_endless_line_refused(tmp_path: Path) -> None:
+    path = tmp_path / "line.csv"
+    path.write_bytes(b"0," + b"1" * 3_000_000)
+    with pytest.raises(ProfileError, match=r"line\.csv, line 1: longer than 65536 characters"):
+        read_profile(path)

@@ -44,6 +44,8 @@ _SUFFIX_UNIT = re.compile(r"_(m|mm|cm|um|in|ft)$", re.IGNORECASE)
 SNIFF_BYTES = 64 * 1024
 #: Bytes handed to pyarrow per block [bytes].
 BLOCK_BYTES = 1 << 20
+#: Longest line accepted [characters]: a profile row is a few dozen.
+MAX_LINE_CHARS = 1 << 16
 _NEWLINE = re.compile(rb"\r\n|\r|\n")
 _COMMENT = re.compile(rb"#[^\r\n]*")
 
@@ -241,6 +243,8 @@ class _Cleaned(io.RawIOBase):
             else:
                 cut = max(data.rfind(b"\n"), data.rfind(b"\r"))
                 if cut < 0:
+                    if len(data) > MAX_LINE_CHARS:
+                        raise _Fallback  # the careful parser names the line
                     self._carry = data
                     continue
                 data, self._carry = data[: cut + 1], data[cut + 1 :]
@@ -372,7 +376,14 @@ def _lines(p: Path) -> Iterator[tuple[int, str]]:
     """(line number, text) of every line, streamed; universal newlines, UTF-8 with any
     undecodable byte kept as a surrogate escape (reported, never guessed)."""
     with open(p, encoding="utf-8-sig", errors="surrogateescape", newline=None) as fh:
-        for lineno, line in enumerate(fh, start=1):
+        lineno = 0
+        while line := fh.readline(MAX_LINE_CHARS + 1):
+            lineno += 1
+            if len(line) > MAX_LINE_CHARS:
+                raise ProfileError(
+                    f"{p}, line {lineno}: longer than {MAX_LINE_CHARS} characters; not a "
+                    "profile row"
+                )
             yield lineno, line.rstrip("\n")
 
 

@@ -321,3 +321,32 @@ def test_bad_input() -> None:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", PitchrollWarning)
             nl.simulate(road, undamped, "axle", V, boundary="periodic")
+
+
+def test_footprint_override_is_recorded_and_sub_grid_is_bounded() -> None:
+    road = smooth_two_track(n=2**12)
+    r = nl.simulate(road, TRUCK, "axle", V, footprint_m=0.0)
+    assert r.footprint_m == (0.0, 0.0)
+    if hasattr(TRUCK, "tire_footprint"):
+        assert tuple(r.vehicle.tire_footprint) == (0.0, 0.0)
+    system = nl.vehicle_system(TRUCK, "axle")
+    with pytest.raises(OptionError, match="sub-grid"):
+        nl.solve(system, road.elevation_m, road.dx_m, V, contact_track=[0, 1],
+                 contact_offset_m=[0.0, 0.0], footprint_m=0.25, periodic=True,
+                 substeps=10**4)
+
+
+def test_rough_roads_example_runs() -> None:
+    """``examples/nonlinear_rough_roads.py --quick`` (the table in docs/method.md) runs, and
+    the nonlinear DLC is below the linear one where the wheels leave the road."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "nonlinear_rough_roads.py"
+    spec = importlib.util.spec_from_file_location("nonlinear_rough_roads", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    (row,) = module.main(["--quick"])
+    assert row["converged"] and min(row["nonlinear_lift_off"]) > 0.15
+    assert max(np.subtract(row["nonlinear_dlc"], row["linear_dlc"])) < -0.1

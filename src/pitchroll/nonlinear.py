@@ -667,6 +667,11 @@ def solve(
     s_count = substeps_for(system, dx_m, speed_m_s) if substeps is None else int(substeps)
     if s_count < 1:
         raise OptionError(f"nonlinear: substeps must be >= 1, got {substeps!r}")
+    from pitchroll.limits import check_samples
+
+    check_samples(n * 2 * s_count, f"nonlinear: the integrator's sub-grid ({n} samples x "
+                  f"{2 * s_count} points, {s_count} RK4 steps per sample at this speed)",
+                  OptionError)
     road = contact_road(z, dx_m, speed_m_s, track, offset, foot, s_count)
     M = system.mass
     Minv = np.linalg.inv(M)
@@ -837,6 +842,9 @@ def simulate(
     system = vehicle_system(vehicle, model)
     nc = system.n_contacts
     foot = _footprints(vehicle, nc, footprint_m)
+    if footprint_m is not None and hasattr(vehicle, "tire_footprint"):
+        # the result's vehicle records the footprint used, as the spectral solver's does
+        vehicle = vehicle.with_values(tire_footprint=(foot * 2)[:2])
     if model == "quarter":
         track, offset = [0], [0.0]
     elif model == "axle":

@@ -200,12 +200,13 @@ def test_lead_in_time_domain_from_rest() -> None:
     spec = multibody.analyze(long, desc, 20.0, boundary="lead-in", footprint_m=0.0)
     assert spec.lead_in_m == pytest.approx(20.0 * np.log(100.0) / rate + 5.0)
     # both solvers start from rest on flat road: they agree whatever the lead-in
-    spec = multibody.analyze(prof, desc, 20.0, boundary="lead-in", lead_in_m=30.0,
-                             footprint_m=0.0)
-    time = multibody.simulate(prof, desc, 20.0, boundary="lead-in", lead_in_m=30.0,
-                              footprint_m=0.0)
-    assert close(time.force_std_N, spec.force_std_N, 1e-3)
-    assert close(time.rate_std_N_per_s, spec.rate_std_N_per_s, 1e-3)
+    for foot in (0.0, 0.25):
+        spec = multibody.analyze(prof, desc, 20.0, boundary="lead-in", lead_in_m=30.0,
+                                 footprint_m=foot)
+        time = multibody.simulate(prof, desc, 20.0, boundary="lead-in", lead_in_m=30.0,
+                                  footprint_m=foot)
+        assert close(time.force_std_N, spec.force_std_N, 1e-3)
+        assert close(time.rate_std_N_per_s, spec.rate_std_N_per_s, 1e-3)
 
 
 def test_result_fields_and_body_outputs() -> None:

@@ -642,13 +642,21 @@ def simulate(
     n_before = int(math.ceil(x_max / dx)) + 8
     x = dx * np.arange(n)
     splines = []
+    n_ext = 0
+    if not periodic and np.any(feet > 0):
+        # the footprint on the road the spectral solver drives: the track, its return to zero
+        # and the flat pad, as one period of the same length
+        from scipy.fft import next_fast_len
+
+        n_ext = next_fast_len(n + max(pad_samples([v], speed_m_s, dx), 8), real=True)
     for w in range(v.n_wheels):
         track = st.tracks[v.wheel_track[w] - 1]
-        if feet[w] > 0:
-            if not periodic:
-                raise OptionError("the time-domain solver applies a footprint on periodic "
-                                  "boundaries only; use footprint 0 with lead-in")
+        before = np.zeros(n_before)
+        if feet[w] > 0 and periodic:
             track = filter_tracks(track[None], dx, feet[w])[0]
+        elif feet[w] > 0:
+            ext = filter_tracks(bnd.extend(track[None], n_ext, dx), dx, feet[w])[0]
+            track, before = ext[:n], ext[n_ext - n_before :]
         xs = x - v.wheel_x_m[w]
         if periodic:
             base = CubicSpline(dx * np.arange(n + 1), np.append(track, track[0]),
@@ -657,12 +665,13 @@ def simulate(
             splines.append(CubicSpline(dx * np.arange(n + 1), np.append(vals, vals[0]),
                                        bc_type="periodic"))
         else:
-            base = CubicSpline(dx * np.arange(-n_before, n),
-                               np.concatenate([np.zeros(n_before), track]))
-            vals = np.where(xs < 0, 0.0, base(np.maximum(xs, 0.0)))
-            splines.append(CubicSpline(dx * np.arange(-n_before, n),
-                                       np.concatenate([np.zeros(n_before), vals])))
-    u = np.vstack([s(x) for s in splines])
+            # flat road before the first sample (the spectral solver's pad), delayed by x_w
+            grid = dx * np.arange(-n_before, n)
+            base = CubicSpline(grid, np.concatenate([before, track]))
+            shifted = grid - v.wheel_x_m[w]
+            vals = np.where(shifted < grid[0], 0.0, base(np.maximum(shifted, grid[0])))
+            splines.append(CubicSpline(grid, vals))
+    u = np.vstack([s(x) for s in splines])  # the wheels' inputs at the samples
     du = np.vstack([s(x, 1) for s in splines]) * speed_m_s
     ddu = np.vstack([s(x, 2) for s in splines]) * speed_m_s**2
     first_piece = 0 if periodic else n_before
@@ -688,7 +697,7 @@ def simulate(
     start = st.first_sample
     f_hist, r_hist = force[:, start:], rate[:, start:]
     static = v.static_load_N
-    return Result(
+    result = Result(
         solver="time-domain",
         model="vehicle",
         boundary=st.boundary,
@@ -714,3 +723,9 @@ def simulate(
         wheel_hop_hz=float(wheel_hop_hz(v.M, v.K)),
         lift_off_fraction=np.mean(static[:, None] + f_hist <= 0.0, axis=-1),
     )
+    lines = _warnings(result)
+    if lines:
+        from dataclasses import replace
+
+        result = replace(result, warnings=tuple(lines))
+    return result

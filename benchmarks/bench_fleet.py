@@ -43,12 +43,12 @@ def road():  # type: ignore[no-untyped-def]
                       band_cycles_per_m=(0.01, 3.0))
 
 
-def the_fleet() -> tuple[fleet.Fleet, str]:
+def the_fleet(whole_ok: bool = True) -> tuple[fleet.Fleet, str]:
     """20 cases: two vehicle types at 10 speeds each."""
     whole = fleet._whole_presets()  # noqa: SLF001 - the benchmark looks for a 5-axle preset
     mb = fleet._multibody()  # noqa: SLF001
     cases = tuple(fleet.Case(1.0, v / 3.6, 10.0) for v in SPEEDS_KMH)
-    if mb is not None and whole:
+    if whole_ok and mb is not None and whole:
         from pitchroll import assembly
 
         fives = []
@@ -69,12 +69,18 @@ def the_fleet() -> tuple[fleet.Fleet, str]:
     entries = (fleet.FleetEntry("axle", seed, "axle", None, cases),
                fleet.FleetEntry("bicycle", seed, "bicycle", 5.0, cases))
     return fleet.Fleet(entries=entries), ("two-contact vehicles (seed axle: axle model and "
-                                          "bicycle at 5 m; whole vehicles not installed)")
+                                          "bicycle at 5 m)")
 
 
 def main() -> None:
     profile = road()
-    fl, what = the_fleet()
+    bench(profile, *the_fleet())
+    if fleet._multibody() is not None:  # noqa: SLF001
+        print()
+        bench(profile, *the_fleet(whole_ok=False))
+
+
+def bench(profile, fl: fleet.Fleet, what: str) -> None:  # type: ignore[no-untyped-def]
     print(f"fleet map: {fl.n_cases} cases of {what}")
     print(f"road {LENGTH_M / 1000:g} km x {profile.n_tracks} tracks at {DX_M * 100:g} cm "
           f"({profile.n_samples} samples), {os.cpu_count()} cores")

@@ -109,6 +109,8 @@ HOTSPOT_FRACTION = 0.01
 WORST_FRACTION = 0.05
 #: Hot cells closer than this are one stretch [m].
 MERGE_M = 1.0
+#: The figure shows the profile less its moving mean over this length [m] (display only).
+DISPLAY_HIGHPASS_M = 20.0
 #: Gauss-Hermite points a speed given by mean and standard deviation is sampled at.
 DEFAULT_SPEED_POINTS = 3
 #: The two-contact models' contacts' tracks when a result does not say.
@@ -1389,11 +1391,16 @@ def plot_map(fmap: FleetMap, profile: RoadProfile | None = None, axes: Any = Non
                                gridspec_kw={"height_ratios": [1, 1.6]})
     top, bottom = axes
     if profile is not None:
+        from scipy.ndimage import uniform_filter1d
+
+        x = profile.distance_m
+        width = max(3, int(round(DISPLAY_HIGHPASS_M / profile.dx_m)))
         for t in range(profile.n_tracks):
-            top.plot(profile.distance_m, 1e3 * profile.elevation_m[t], lw=0.6,
-                     label=f"track {t + 1} ({profile.track_names[t]})")
+            z = profile.elevation_m[t]
+            z = z - uniform_filter1d(z, width, mode="nearest")  # for display only
+            top.plot(x, 1e3 * z, lw=0.6, label=f"track {t + 1} ({profile.track_names[t]})")
         top.legend(loc="upper right", fontsize=8)
-    top.set_ylabel("elevation [mm]")
+    top.set_ylabel(f"elevation less its\n{DISPLAY_HIGHPASS_M:g} m mean [mm]")
     top.set_title(f"{Path(fmap.source).name}: fleet amplification of the aggregate force "
                   f"(n = {fmap.exponent:g})", fontsize=10)
     for ip, path in enumerate(fmap.wheel_paths):

@@ -288,3 +288,37 @@ def write_stretch(assessment: WimAssessment, path: str) -> None:
     })
     with atomic_path(path) as tmp:
         table.to_csv(tmp, index=False, float_format="%.10g")
+
+
+def plot_stretch(assessment: WimAssessment, ax: Any = None) -> Any:
+    """The fleet's GVW error along X +- the half width: mean, mean +- std, the site and the
+    best place.
+
+    Parameters
+    ----------
+    assessment : WimAssessment
+    ax : matplotlib axes, optional
+
+    Returns
+    -------
+    the axes
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(9, 3.2))
+    x = assessment.stretch_x_m
+    m = 100 * assessment.stretch_gvw_mean
+    s = 100 * assessment.stretch_gvw_std
+    ax.fill_between(x, m - s, m + s, color="C0", alpha=0.25, lw=0, label="mean +- std")
+    ax.plot(x, m, color="C0", lw=0.8, label="mean")
+    ax.plot(x, np.hypot(m, s), color="k", lw=0.6, ls="--", label="rms")
+    ax.axvline(assessment.at_m, color="red", lw=0.8, label=f"site {assessment.at_m:.1f} m")
+    ax.axvline(assessment.best_at_m, color="green", lw=0.8,
+               label=f"best {assessment.best_at_m:.1f} m")
+    ax.axhline(0.0, color="k", lw=0.4)
+    ax.set_xlabel("chainage of the scale [m]")
+    ax.set_ylabel("GVW error [%]")
+    ax.set_title("dynamic-load part of the WIM gross-weight error over the fleet", fontsize=10)
+    ax.legend(fontsize=7, ncol=5, loc="upper center")
+    return ax

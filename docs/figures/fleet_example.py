@@ -1,0 +1,60 @@
+"""Make the figures and numbers of docs/fleets.md's worked example.
+
+Run from the repository root: ``.venv/bin/python docs/figures/fleet_example.py``. Writes
+``docs/figures/fleet-map.png`` and ``docs/figures/fleet-wim.png`` and prints the numbers the
+page quotes.
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from pitchroll import fleet, wim  # noqa: E402
+from pitchroll.data import bundled_profiles  # noqa: E402
+from pitchroll.io import read_conditioned  # noqa: E402
+
+HERE = Path(__file__).parent
+
+
+def main() -> None:
+    path = next(p for p in bundled_profiles() if p.name == "michalsorel_profile_1.txt")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        road = read_conditioned(path, spikes="remove")
+        fl = fleet.load_fleet(fleet.example_fleet_path(road.n_tracks))
+        run = fleet.run_fleet(road, fl)
+    fmap = fleet.fleet_map(run)
+    info = fleet.summary(fmap, run)
+    top, _ = fleet.plot_map(fmap, road)
+    fig = top.get_figure(root=True)
+    fig.tight_layout()
+    fig.savefig(HERE / "fleet-map.png", dpi=110)
+    plt.close(fig)
+    print(f"profile {path.name}: {road.n_samples} samples at {road.dx_m:g} m; "
+          f"{fl.n_cases} cases")
+    print(f"worst 5 % share {info['worst_5pct_damage_share']:.3f}; peak amplification "
+          f"{info['peak_amplification']:.2f} at {info['peak_at_m']:.2f} m; mean amplification "
+          f"{info['mean_amplification']:.3f}; repeatability "
+          f"{info['repeatability']['mean_correlation']:.2f}; {info['hotspots']} hot spots")
+    for h in fmap.hotspots[:5]:
+        print(f"  #{h['rank']} {h['start_m']:.2f}-{h['end_m']:.2f} m peak {h['peak_m']:.2f} m "
+              f"x{h['peak_amplification']:.2f} ({h['top_contributor']}, "
+              f"{100 * h['top_contributor_share']:.0f} % of A there)")
+    at = 700.0
+    assessment = wim.wim_assessment(run, at)
+    ax = wim.plot_stretch(assessment)
+    fig = ax.get_figure(root=True)
+    fig.tight_layout()
+    fig.savefig(HERE / "fleet-wim.png", dpi=110)
+    plt.close(fig)
+    print(assessment.table())
+
+
+if __name__ == "__main__":
+    main()

@@ -97,8 +97,17 @@ def read_text(
             decimal_comma = _has_decimal_comma(p, start)
         if ncol in (2, 3):
             avg = max(1.0, (offsets[-1] - offsets[first_data]) / max(1, len(lines) - first_data))
+            tail = _tail(p, size)
+            per_row = max(1.0, len(tail) / max(1, tail.count(b"\n") or tail.count(b"\r")))
+            # plain CSV (no comments, blanks or decimal commas in the sniffed head and tail):
+            # pyarrow may read the file directly; a surprise in between only means the
+            # careful parser takes over
+            plain = delimiter is not None and not decimal_comma and not any(
+                c in chunk for chunk in (head[start - (3 if bom else 0):], tail)
+                for c in (b"#", b" ", b"\t")
+            )
             table = _fast_table(p, start, size, ncol, delimiter, decimal_comma,
-                                min(avg, _tail_bytes_per_row(p, size)))
+                                min(avg, per_row), plain)
     if table is None:
         table, header, decimal_comma = _careful_table(p, delimiter)
     x, z = table
@@ -122,13 +131,12 @@ def _head_lines(head: bytes, complete: bool) -> tuple[list[str], list[int]]:
     return lines, offsets
 
 
-def _tail_bytes_per_row(p: Path, size: int) -> float:
-    """Mean line length of the file's last 64 KiB [bytes] (later rows are usually the
-    longest: more digits in the distance), to size the table from the file size."""
+def _tail(p: Path, size: int) -> bytes:
+    """The file's last 64 KiB: its mean line length sizes the table from the file size
+    (later rows are usually the longest: more digits in the distance)."""
     with open(p, "rb") as fh:
         fh.seek(max(0, size - SNIFF_BYTES))
-        tail = fh.read()
-    return max(1.0, len(tail) / max(1, tail.count(b"\n") or tail.count(b"\r")))
+        return fh.read()
 
 
 def _freeze(a: NDArray[np.float64]) -> None:
@@ -298,6 +306,7 @@ def _fast_table(
     delimiter: str | None,
     decimal_comma: bool,
     bytes_per_row: float,
+    plain: bool = False,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
     """The distances (n,) and elevations (ncol - 1, n) via pyarrow's streaming CSV reader,
     or None when pyarrow cannot take the file (the careful parser then reports why)."""
@@ -326,8 +335,13 @@ def _fast_table(
     try:
         with open(p, "rb") as fh:
             fh.seek(start)
-            cleaned = _Cleaned(fh, delimiter, decimal_comma)
-            reader = pacsv.open_csv(io.BufferedReader(cleaned, BLOCK_BYTES),
+            source: IO[bytes] | pa.NativeFile
+            if plain:  # clean CSV at both ends: pyarrow reads the file itself
+                source = pa.OSFile(str(p))
+                source.seek(start)
+            else:
+                source = io.BufferedReader(_Cleaned(fh, delimiter, decimal_comma), BLOCK_BYTES)
+            reader = pacsv.open_csv(source,
                                     read_options=read_options, parse_options=parse_options,
                                     convert_options=convert_options,
                                     # malloc, not pyarrow's caching pool: freed blocks go back

@@ -31,7 +31,7 @@ Loads on the road (F1)
 Fleet statistics per wheel path and position
     A passage i is one wheel of one vehicle type at one payload and one speed, with
     weight w_i = count x payload weight x speed weight (passages per day, or shares).
-    On each wheel path (1 = the profile's first track, 2 = the second) and at each x:
+    On each wheel path (1 = the profile's first track, 2 = the second) and at each x::
 
         mean load       sum_i w_i P_i(x) / sum_i w_i
         p95 load        the weighted 95th percentile of P_i(x) (inverted CDF: the
@@ -1313,7 +1313,7 @@ def worst_share(aggregate: FArray, fraction: float = WORST_FRACTION) -> float:
 
 def repeatability(fmap: FleetMap) -> dict[str, Any]:
     """Spatial repeatability: correlation coefficients over x between the vehicle types' mean
-    dynamic load patterns, per wheel path ([Cole1992]_)."""
+    dynamic load patterns, per wheel path (Cole & Cebon 1992, module docstring)."""
     n_t = len(fmap.types)
     out: dict[str, Any] = {"types": list(fmap.types), "paths": {}}
     pairs: list[float] = []

@@ -927,7 +927,7 @@ class CoherenceResult:
     n_cycles_per_m : ndarray, shape (n_freq,)
         Spatial frequencies [cycles/m], zero excluded.
     coherence : ndarray, shape (n_freq,)
-        |G_LR|^2 / (G_LL G_RR) [-], in [0, 1]; NaN where a track has no power
+        ``|G_LR|^2 / (G_LL G_RR)`` [-], in [0, 1]; NaN where a track has no power
         (undefined, e.g. a flat track).
     segment_m : float
         Welch segment length used [m].

@@ -350,3 +350,44 @@ def test_rough_roads_example_runs() -> None:
     (row,) = module.main(["--quick"])
     assert row["converged"] and min(row["nonlinear_lift_off"]) > 0.15
     assert max(np.subtract(row["nonlinear_dlc"], row["linear_dlc"])) < -0.1
+
+
+@pytest.mark.parametrize("name", ["single-unit-2axle", "rigid-3axle-tandem", "vbi2d-2a3"])
+def test_whole_vehicles_equal_multibody_without_lift_off(name: str) -> None:
+    """Assembled whole vehicles (tandem group, one-track pitch-plane model) through the same
+    core: equal to :func:`multibody.analyze` to 1e-6 in DLC where no wheel lifts off
+    (measured 5e-9 to 2e-8), closed and lead-in; their own labels, offsets and tracks."""
+    from pitchroll import assembly, multibody
+
+    v = assembly.assemble(assembly.load_whole_vehicle(name))
+    road = smooth_two_track(n=2**15)
+    for boundary in ("closed", "lead-in"):
+        a = multibody.analyze(road, v, V, boundary=boundary)
+        n = nl.simulate_vehicle(road, v, V, boundary=boundary)
+        assert n.model == "vehicle" and n.solver == "nonlinear"
+        assert n.lift_off_fraction is not None and np.all(n.lift_off_fraction == 0)
+        assert np.max(np.abs(n.dlc - a.dlc)) < 1e-6
+        assert n.contact_labels == a.contact_labels
+        assert n.contact_offset_m == a.contact_offset_m and n.contact_track == a.contact_track
+        assert n.window_m == a.window_m
+
+
+def test_whole_vehicle_lifts_off_without_tension(rough_road) -> None:  # type: ignore[no-untyped-def]
+    """A three-axle truck with a tandem group on the class D road at 80 km/h: the tandem's
+    wheels leave the road ~10 % of the time; no tension; in the periodic steady state the
+    road carries the vehicle's weight on average (the tandem is statically indeterminate:
+    only the total, and its moments, are fixed), and DLC differs from the linear answer."""
+    from pitchroll import assembly, multibody
+
+    v = assembly.assemble(assembly.load_whole_vehicle("rigid-3axle-tandem"))
+    n = nl.simulate_vehicle(rough_road, v, V, boundary="periodic")
+    with pytest.warns(PitchrollWarning, match="leave the road"):
+        linear = multibody.analyze(rough_road, v, V, boundary="periodic")
+    assert n.lift_off_fraction is not None and np.any(n.lift_off_fraction > 0.05)
+    assert n.extras["nonlinear"]["converged"]
+    assert n.force_N is not None
+    total = n.force_N + n.static_load_N[:, None]
+    assert np.all(total >= 0.0)
+    assert abs(total.sum(axis=0).mean() / n.static_load_N.sum() - 1) < 1e-4
+    lifted = n.lift_off_fraction > 0.05
+    assert np.all(n.dlc[lifted] < 0.95 * linear.dlc[lifted])

@@ -864,6 +864,71 @@ def simulate(
     return _result(st, vehicle, system, speed_m_s, sol, foot, profile.history, histories)
 
 
+def simulate_vehicle(
+    profile: RoadProfile,
+    vehicle: Any,
+    speed_m_s: float,
+    *,
+    boundary: str = bnd.DEFAULT_BOUNDARY,
+    lead_in_m: float | None = None,
+    histories: bool = True,
+    footprint_m: float | None = None,
+    substeps: int | None = None,
+) -> Result:
+    """A whole vehicle (:mod:`pitchroll.assembly`) with wheel lift-off; the same arguments
+    as :func:`pitchroll.multibody.analyze`.
+
+    The assembled M, C, K (tires included, taken out here), each wheel's contact row,
+    tire, static load, track, distance behind the first axle and footprint go to
+    :func:`solve`; conditioning, lead-in and pad are those of :mod:`pitchroll.multibody`.
+
+    Parameters
+    ----------
+    profile : RoadProfile
+        One track (``wheel_paths = 1``) or two (left, right).
+    vehicle : AssembledVehicle or WholeVehicle
+    speed_m_s : float
+        Speed [m/s].
+    boundary : {"closed", "lead-in", "periodic"}
+    lead_in_m : float, optional
+        Override the lead-in excluded from the statistics [m] (``lead-in`` only).
+    histories : bool
+        Keep the force histories (total force minus static load) [N].
+    footprint_m : float, optional
+        Tire footprint of every wheel [m] (default each axle's ``tire_footprint``).
+    substeps : int, optional
+        RK4 steps per sample (default :func:`substeps_for`).
+
+    Returns
+    -------
+    Result
+        ``solver="nonlinear"``, ``model="vehicle"``, with ``lift_off_fraction`` per wheel.
+    """
+    from pitchroll import multibody as mb
+
+    v = mb.as_assembled(vehicle)
+    st = mb.setup(profile, v, speed_m_s, boundary=boundary, lead_in_m=lead_in_m)
+    feet = tuple(float(f) for f in mb.footprints(v, footprint_m))
+    system = contact_system(
+        v.M, v.C, v.K, tire_stiffness=v.tire_stiffness_N_m, tire_damping=v.tire_damping_Ns_m,
+        static_load_N=v.static_load_N, contact_matrix=v.contact_rows, tires_included=True,
+    )
+    tracks = st.tracks
+    if not st.periodic:
+        pad = mb.pad_samples([v], speed_m_s, st.dx_m)
+        tracks = bnd.extend(st.tracks, _fft_length(st.n_samples + max(pad, 8)), st.dx_m)
+    sol = solve(
+        system, tracks, st.dx_m, speed_m_s,
+        contact_track=np.asarray(v.wheel_track, dtype=int) - 1,
+        contact_offset_m=np.asarray(v.wheel_x_m, dtype=float), footprint_m=feet,
+        periodic=st.periodic, n_data=st.n_samples, first_sample=st.first_sample,
+        substeps=substeps,
+    )
+    contacts = (tuple(v.wheel_labels), tuple(float(x) for x in v.wheel_x_m),
+                tuple(int(t) for t in v.wheel_track))
+    return _result(st, v, system, speed_m_s, sol, feet, profile.history, histories, contacts)
+
+
 def _fft_length(n: int) -> int:
     """The spectral solver's padded transform length (scipy's next fast length)."""
     from scipy.fft import next_fast_len
@@ -873,15 +938,17 @@ def _fft_length(n: int) -> int:
 
 def _result(
     st: bnd.Setup,
-    vehicle: Vehicle,
+    vehicle: Any,
     system: ContactSystem,
     speed_m_s: float,
     sol: Solution,
     foot: tuple[float, ...],
     history: tuple[str, ...],
     histories: bool,
+    contacts: tuple[tuple[str, ...], tuple[float, ...], tuple[int, ...]] | None = None,
 ) -> Result:
-    """Assemble the :class:`Result` of a two-contact model, with its warnings."""
+    """Assemble the :class:`Result`, with its warnings; `contacts` (labels, offsets [m],
+    1-based tracks) for a whole vehicle, else those of the two-contact model."""
     from pitchroll import bandwidth as bw
 
     static = system.static_load_N
@@ -911,7 +978,12 @@ def _result(
                      f"{sol.residual:.1e} (tolerance {PERIODIC_TOLERANCE:g}), statistics "
                      f"over {sol.loops_in_statistics} loop(s)")
     steps.append(f"nonlinear: RK4, {sol.substeps} step(s) per sample")
-    labels = CONTACT_LABELS[st.model]
+    if contacts is None:
+        contacts = (CONTACT_LABELS[st.model],
+                    (0.0,) if st.model == "quarter" else (0.0, float(st.spacing_m or 0.0)),
+                    (1,) if st.model == "quarter" else ((1, 2) if st.model == "axle"
+                                                        else (1, 1)))
+    labels, offsets, track_numbers = contacts
     return Result(
         solver="nonlinear",
         model=st.model,
@@ -930,9 +1002,8 @@ def _result(
         conditioning=(*history, *steps),
         lead_in_m=st.lead_in_m,
         contact_labels=labels,
-        contact_offset_m=(0.0,) if st.model == "quarter" else (0.0, float(st.spacing_m or 0.0)),
-        contact_track=(1,) if st.model == "quarter" else ((1, 2) if st.model == "axle"
-                                                          else (1, 1)),
+        contact_offset_m=offsets,
+        contact_track=track_numbers,
         footprint_m=foot,
         dx_m=float(st.dx_m),
         wheel_hop_hz=hop,

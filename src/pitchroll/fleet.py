@@ -55,7 +55,8 @@ Summary
     perfectly smooth road); the peak amplification
     and where; and the spatial repeatability between vehicle types: the correlation
     coefficient, over x, of two types' mean dynamic load patterns on the same wheel
-    path ([Cole1992]_ measured 0.7-0.9 between similar trucks).
+    path (the spatial repeatability index of [Cole1992]_: the correlation coefficient of
+    two dynamic tire force histories along the road).
 
 Hot spots
     Cells whose amplification lies in the top 1 % of the map (and above 1), merged on

@@ -2,7 +2,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint clean bench
+.PHONY: demo test lint clean bench docs
 
 $(VENV)/bin/python:
 	python3 -m venv $(VENV)
@@ -24,5 +24,15 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_sweep.py
 	$(PY) benchmarks/bench_batch.py
 
+DOCS_STAMP := $(VENV)/.installed-docs
+
+$(DOCS_STAMP): pyproject.toml | $(VENV)/bin/python
+	$(PY) -m pip install -q -e '.[docs]'
+	touch $(DOCS_STAMP)
+
+# the documentation site, warnings as errors; the gallery's examples run in the build
+docs: $(DOCS_STAMP)
+	MPLBACKEND=Agg $(VENV)/bin/sphinx-build -b html -W --keep-going -j auto docs docs/_build/html
+
 clean:
-	rm -rf $(VENV) pitchroll-demo
+	rm -rf $(VENV) pitchroll-demo docs/_build docs/api/generated docs/auto_examples

@@ -1,0 +1,123 @@
+"""Sphinx configuration of the pitchroll documentation site.
+
+Built by ``make docs`` into ``docs/_build/html`` with warnings as errors. The gallery
+(``docs/gallery/plot_*.py``) is executed at every build; an example that raises, or that runs
+longer than :data:`EXAMPLE_TIME_LIMIT_S`, fails the build.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import pitchroll  # noqa: E402
+
+DOCS = Path(__file__).resolve().parent
+
+project = "pitchroll"
+author = "the pitchroll engineers"
+copyright = "pitchroll engineers, BSD-3-Clause"  # noqa: A001
+version = release = pitchroll.__version__
+
+extensions = [
+    "myst_parser",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+    "numpydoc",
+    "sphinx_gallery.gen_gallery",
+    "sphinx_click",
+]
+
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+root_doc = "index"
+exclude_patterns = [
+    "_build",
+    "**/*.ipynb",
+    "gallery/GALLERY_HEADER.rst",
+    "auto_examples/*.py",
+    "auto_examples/*.zip",
+    "auto_examples/*.ipynb",
+    "auto_examples/*.codeobj.json",
+    "auto_examples/*.md5",
+]
+templates_path = ["_templates"]
+# numpydoc renames each docstring's citations; an entry of a "References" list that its own
+# docstring does not cite is not an error (config.cache: the gallery's timer is a function)
+suppress_warnings = ["ref.citation", "config.cache"]
+# unlabelled code fences (command lines, file listings) are shown as typed
+highlight_language = "none"
+
+# ---- MyST: the existing Markdown pages (docs/*.md) are pages of the site as they are
+myst_enable_extensions = ["colon_fence", "dollarmath", "deflist"]
+myst_heading_anchors = 3
+
+# ---- API reference: autosummary pages from the docstrings (numpydoc)
+autosummary_generate = True
+autosummary_imported_members = False
+autodoc_default_options = {"member-order": "bysource"}
+autodoc_typehints = "none"          # the numpydoc "Parameters" carry the types and units
+autodoc_preserve_defaults = False
+numpydoc_show_class_members = False
+numpydoc_class_members_toctree = False
+numpydoc_xref_param_type = False
+numpydoc_attributes_as_param_list = True
+
+# ---- gallery: executed at build time; each example under EXAMPLE_TIME_LIMIT_S
+#: Longest an example may run [s] (issue 13: each under 30 s on this machine).
+EXAMPLE_TIME_LIMIT_S = 30.0
+_started: dict[str, float] = {}
+
+
+def _time_limit(gallery_conf: dict, fname: str, when: str) -> None:
+    """Fail the build when a gallery example runs longer than the limit."""
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+    if when == "before":
+        _started[fname] = time.perf_counter()
+        return
+    elapsed = time.perf_counter() - _started.pop(fname, time.perf_counter())
+    if elapsed > EXAMPLE_TIME_LIMIT_S:
+        raise RuntimeError(
+            f"gallery example {fname} ran {elapsed:.1f} s, longer than the "
+            f"{EXAMPLE_TIME_LIMIT_S:.0f} s allowed")
+
+
+sphinx_gallery_conf = {
+    "examples_dirs": ["gallery"],
+    "gallery_dirs": ["auto_examples"],
+    "filename_pattern": r"/plot_",
+    "abort_on_example_error": True,
+    "only_warn_on_example_error": False,
+    "reset_modules": ("matplotlib", _time_limit),
+    "reset_modules_order": "both",
+    "within_subsection_order": "FileNameSortKey",
+    "download_all_examples": False,
+    "remove_config_comments": True,
+    "min_reported_time": 1,
+    "image_scrapers": ("matplotlib",),
+    "matplotlib_animations": False,
+    "show_memory": False,
+    "plot_gallery": "True",
+    "capture_repr": (),
+}
+
+# ---- HTML: pydata-sphinx-theme, everything served from the build folder (works offline)
+html_theme = "pydata_sphinx_theme"
+html_title = f"pitchroll {release}"
+html_static_path: list[str] = []
+html_theme_options = {
+    "navigation_with_keys": False,
+    "show_toc_level": 2,
+    "header_links_before_dropdown": 8,
+    "secondary_sidebar_items": ["page-toc"],
+    "footer_start": ["copyright"],
+    "footer_end": ["sphinx-version"],
+}
+html_show_sourcelink = False
+html_context = {"default_mode": "light"}

@@ -1,0 +1,71 @@
+"""
+Figs 4-5: the pitch effect against the contact spacing (bicycle model)
+======================================================================
+
+The paper's Figs 4 and 5 plot DLC and std(dF/dt) of a two-axle (bicycle, pitch) model
+against the spacing l of its contacts. Here on two measured single-track profiles that are
+bundled with pitchroll: the **michalsorel** profile (544 m, dx = 0.25 m) and the Project
+Chrono **"1in" RMS course** (its flat 100 m lead-in and run-out removed), for beta = 0.01
+and beta = 1/12, at 80 km/h, with the ``lead-in`` boundary (the vehicle starts at rest on
+the first sample; the start-up is excluded). The quarter car is the horizontal line.
+"""
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+from pitchroll import plots
+from pitchroll.conditioning import flat_ends_m, window
+from pitchroll.data import bundled_profile
+from pitchroll.io import read_profile
+from pitchroll.sweep import run_sweep
+from pitchroll.vehicle import preset
+
+SPEED_M_S = 80 / 3.6
+truck = preset("seed-truck-axle")
+measured = read_profile(bundled_profile("michalsorel_profile_1"))
+course = read_profile(bundled_profile("detrended_rms_course_1in"))
+head, tail = flat_ends_m(course)  # the course's flat 100 m lead-in and run-out, left out
+course = window(course, head[1] if head else None, tail[0] if tail else None)
+print(f"michalsorel: {measured.length_m:.0f} m; Chrono 1in: {course.length_m:.0f} m")
+
+spacings = np.round(np.arange(0.5, 10.0 + 1e-9, 0.1), 6)
+grid = {"spacing_m": spacings, "beta": [0.01, 1 / 12]}
+runs = {}
+for name, road in (("michalsorel", measured), ("Chrono 1in", course)):
+    runs[name] = (run_sweep([road], truck, "bicycle", [SPEED_M_S], grid, boundary="lead-in"),
+                  run_sweep([road], truck, "quarter", [SPEED_M_S], boundary="lead-in"))
+
+# %%
+# Fig. 4 (DLC) and Fig. 5 (std(dF/dt))
+# -------------------------------------
+for fig_no, variable in ((4, "dlc"), (5, "rdf_std")):
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
+    for ax, (name, (bike, quarter)) in zip(axes, runs.items(), strict=True):
+        plots.plot_sweep(bike, variable, x="spacing_m", ax=ax, quarter=quarter,
+                         labels=[name], title=name)
+    fig.suptitle(f"Fig. {fig_no}: {'DLC' if variable == 'dlc' else 'std(dF/dt)'} against "
+                 "the contact spacing l, bicycle (pitch) model, 80 km/h")
+
+# %%
+# The numbers
+# -----------
+for name, (bike, quarter) in runs.items():
+    ref = float(quarter.dlc[0, 0, 0])
+    for ib, beta in enumerate(bike.swept["beta"]):
+        d = bike.dlc[0, 0, :, ib, :]
+        print(f"{name}, beta = {beta:.4g}: DLC {d.min():.3f}-{d.max():.3f}, quarter car "
+              f"{ref:.3f}, largest departure {np.max(np.abs(d / ref - 1)):.0%}")
+
+# %%
+# What to conclude
+# ----------------
+# * **Pitch matters more than roll**: the bicycle model's DLC departs from the quarter car
+#   by tens of per cent over l = 0.5-10 m at beta = 0.01, and still by some 15 % at
+#   beta = 1/12, where the axle (roll) model departs by a few per cent (previous example).
+# * The curves oscillate with l and do not settle within 10 m: the rear contact meets the
+#   front's input l later, so wavelengths near l / k add or cancel.
+# * Front and rear differ, because the delay enters the two contacts' responses with
+#   opposite signs.
+# * The Chrono course is far rougher than any highway (DLC > 1: lift-off, ignored by the
+#   linear model), so only its shape compares.

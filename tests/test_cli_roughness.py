@@ -130,6 +130,8 @@ def test_synth_gd0_and_waviness(tmp_path: Path) -> None:
         (["--class", "C", "--length", "100", "--dx", "0.1", "--coherence", "x"], ["--coherence"]),
         (["--class", "C", "--gd0", "1e-4", "--length", "100", "--dx", "0.1"], ["--class", "--gd0"]),
         (["--class", "C", "--length", "100", "--dx", "0.1", "--seed", "x"], ["--seed"]),
+        (["--gd0", "1e-320", "--length", "100", "--dx", "0.1"], ["--gd0", "1e-15-10 m^3"]),
+        (["--gd0", "1e308", "--length", "100", "--dx", "0.1"], ["--gd0", "1e-15-10 m^3"]),
     ],
 )
 def test_synth_bad_input(tmp_path: Path, args: list[str], words: list[str]) -> None:

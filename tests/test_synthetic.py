@@ -120,6 +120,8 @@ def test_correlated_and_independent_tracks() -> None:
         ({}, "not both or neither"),
         ({"iso_class": "Q"}, "allowed: A-H"),
         ({"gd_n0_m3": -1.0}, "must be > 0"),
+        ({"gd_n0_m3": 1e-320}, "outside the plausible 1e-15-10 m"),
+        ({"gd_n0_m3": 1e3}, "outside the plausible"),
         ({"iso_class": "C", "waviness": 0.0}, "waviness"),
         ({"iso_class": "C", "coherence": "nope"}, "allowed: correlated"),
     ],

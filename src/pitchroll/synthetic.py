@@ -40,6 +40,11 @@ COHERENCE_MODELS: tuple[str, ...] = ("correlated", "independent", "isotropic")
 DEFAULT_TRACK_WIDTH_M = 1.8
 #: Default lowest synthesized spatial frequency [cycles/m] (ISO 8608's band starts at 0.011).
 DEFAULT_MIN_FREQUENCY = 0.01
+#: Plausible G_d(n_0) [m^3]: from 1e-15 (r.m.s. elevation about 30 nm over the default
+#: band, far below any profiler's resolution and 10 orders under class A's centre) to 10
+#: (40 times class H's centre, 0.26 m^3). Outside it the numbers are not a road (1e-320
+#: gave subnormal elevations of 1e-161 m).
+GD_N0_RANGE_M3 = (1e-15, 10.0)
 
 
 def coherence_amplitude(
@@ -125,7 +130,8 @@ def synthesize(
         ISO 8608 class A-H: G_d(n_0) is the class's geometric mean
         (:data:`pitchroll.roughness.ISO8608_CLASSES`) and w = 2 unless given.
     gd_n0_m3 : float, optional
-        G_d(n_0) [m^3] at n_0 = 0.1 cycles/m, instead of `iso_class`.
+        G_d(n_0) [m^3] at n_0 = 0.1 cycles/m, instead of `iso_class`; within
+        :data:`GD_N0_RANGE_M3`.
     waviness : float
         w [-], > 0 (ISO 8608: 2).
     coherence : {"correlated", "independent", "isotropic"}
@@ -236,6 +242,12 @@ def _spectrum_parameters(
         gd0 = float(gd_n0_m3)
         if not (math.isfinite(gd0) and gd0 > 0):
             raise OptionError(f"G_d(n_0) must be > 0 m^3, got {gd_n0_m3!r}")
+        lo, hi = GD_N0_RANGE_M3
+        if not lo <= gd0 <= hi:
+            raise OptionError(
+                f"G_d(n_0) {gd0:g} m^3 is outside the plausible {lo:g}-{hi:g} m^3 "
+                "(ISO 8608 classes A-H are centred on 1.6e-05-0.26 m^3)"
+            )
     if not (math.isfinite(waviness) and 0 < waviness < 10):
         raise OptionError(f"waviness w must be in (0, 10), got {waviness!r}")
     return gd0, float(waviness)

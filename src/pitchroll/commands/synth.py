@@ -42,7 +42,12 @@ def command(
     from pitchroll.errors import OptionError
     from pitchroll.limits import check_samples
     from pitchroll.profile import MIN_SAMPLES
-    from pitchroll.synthetic import COHERENCE_MODELS, DEFAULT_TRACK_WIDTH_M, synthesize
+    from pitchroll.synthetic import (
+        COHERENCE_MODELS,
+        DEFAULT_TRACK_WIDTH_M,
+        GD_N0_RANGE_M3,
+        synthesize,
+    )
 
     if (iso_class is None) == (gd0 is None):
         fail("give exactly one of --class (A-H) and --gd0 (G_d(n_0) [m^3])")
@@ -51,6 +56,9 @@ def command(
     if coherence not in COHERENCE_MODELS:
         fail(f"--coherence: unknown model {coherence!r}; allowed: {', '.join(COHERENCE_MODELS)}")
     gd0_m3 = parse_number(gd0, "--gd0", positive=True)
+    low, high = GD_N0_RANGE_M3
+    if gd0_m3 is not None and not low <= gd0_m3 <= high:
+        fail(f"--gd0: got {gd0!r} m^3; allowed: {low:g}-{high:g} m^3 (classes A-H: 1.6e-05-0.26)")
     w = parse_number(waviness, "--waviness", positive=True)
     length_m = parse_number(length, "--length", positive=True)
     dx_m = parse_number(dx, "--dx", positive=True)

@@ -41,10 +41,10 @@ substeps per sample) on the first-order form of (N1), compiled with numba
 (``@njit(cache=True)``), one call per pass over the road (no Python loop over time
 steps). Why RK4: the contact law is continuous but has a kink, so implicit schemes would
 need a nonlinear (piecewise-linear) solve per step for no gain in order; the system is
-not stiff (the largest eigenvalue |lambda| of the model with its tires on is 77 1/s for
+not stiff (the largest eigenvalue ``|lambda|`` of the model with its tires on is 77 1/s for
 the seed truck, its wheel hop), so an explicit scheme is stable at the steps accuracy
 asks for anyway. S is the least integer with ``|lambda|_max h / S <= SUBSTEP_THETA``
-(:data:`SUBSTEP_THETA`): RK4's relative error per cycle of a mode is about (|lambda|
+(:data:`SUBSTEP_THETA`): RK4's relative error per cycle of a mode is about (``|lambda|``
 h)^4 / 120, below 1e-6 there. RK4 needs the road at the step's start, middle and end:
 the sub-grid holds 2 S points per sample. Lift-off and touch-down put a kink into the
 force (F is continuous, dF/dt jumps), across which RK4 would fall to about second order;

@@ -39,7 +39,7 @@ AASHTO load equivalency and ESALs
     The flexible-pavement load equivalency factor of [AASHTO1993]_ Appendix D
     (the equation from which its Tables D.1-D.9 are computed; also [Huang2004]_
     Section 6.2), with L_x the axle (group) load and L_2 the axle code (1 single,
-    2 tandem), both in kips as the Guide has them:
+    2 tandem), both in kips as the Guide has them::
 
         log10(W_tx / W_t18) = 4.79 log10(18 + 1) - 4.79 log10(L_x + L_2)
                               + 4.33 log10(L_2) + G_t / beta_x - G_t / beta_18  (D4)

@@ -254,6 +254,8 @@ def test_roughness_json_of_a_constant_road(tmp_path: Path, tracks: int) -> None:
     assert data["coherence"] is None
     code, out, _ = run("roughness", str(road))
     assert code == 0 and "flat" in out and "nan" not in out.lower()
+    code, _, err = run("roughness", str(road), "--plot", str(tmp_path / "flat.png"))
+    assert code == 0 and "warning" not in err and (tmp_path / "flat.png").exists()
 
 
 @needs_profile

@@ -91,6 +91,7 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
             }
     if plot_path is not None:
         import matplotlib
+        import numpy as np
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
@@ -100,9 +101,12 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
         lines = None
         if fit is not None and not flat:
             lines = list(zip(fit.gd_n0_m3.tolist(), fit.waviness.tolist(), strict=True))
+        shown = spectrum.gd_m3
+        if flat and fit is not None:  # nothing to draw on log axes: leave flat tracks out
+            shown = np.where(np.array([q == "flat" for q in fit.quality])[:, None], np.nan, shown)
         ax = plot_psd(
             spectrum.n_cycles_per_m,
-            spectrum.gd_m3,
+            shown,
             labels=list(road.track_names),
             fit=lines,
             title=Path(profile).name,

@@ -150,9 +150,15 @@ def test_roll_on_different_tracks() -> None:
 
 
 @pytest.mark.parametrize("name", ["vbi2d-2a3-3d", "vbi2d-2a3-g", "rigid-3axle-tandem",
-                                  "city-bus"])
+                                  "city-bus", "asymmetric"])
 def test_fast_solve_equals_generic_solve(name: str) -> None:
-    v = assemble(load_whole_vehicle(name))
+    if name == "asymmetric":  # left and right differ: no structural zeros
+        desc = load_whole_vehicle("rigid-3axle-tandem").with_values({
+            "axle.1.suspension_stiffness": [2.5e5, 1.5e5], "axle.3.tire_stiffness": [1.6e6, 1.9e6],
+            "group.1.suspension_damping": [1.2e4, 0.8e4]})
+        v = assemble(desc)
+    else:
+        v = assemble(load_whole_vehicle(name))
     prof = road(tracks=2, n=1024)
     st = multibody.setup(prof, v, 20.0, boundary="periodic")
     rs = spectral.road_spectrum(st)

@@ -131,16 +131,15 @@ def wheel_spectra(road: RoadSpectrum, vehicle: AssembledVehicle, footprint_m: Ar
     """Road spectrum under each wheel: ``Z_t exp(-i kappa x_w) sinc(kappa L_w / 2)`` [m]."""
     kappa = road.kappa_rad_per_m
     out = np.empty((vehicle.n_wheels, kappa.size), dtype=complex)
-    delays: dict[float, CArray] = {}
-    factors: dict[float, Array] = {}
+    factors: dict[tuple[float, float], CArray] = {}  # delay times footprint, per (x, L)
     for w in range(vehicle.n_wheels):
-        x = float(vehicle.wheel_x_m[w])
-        foot = float(footprint_m[w])
-        if x not in delays:
-            delays[x] = np.exp(-1j * kappa * x)
-        if foot not in factors:
-            factors[foot] = footprint_factor(kappa, foot)
-        out[w] = road.spectra[vehicle.wheel_track[w] - 1] * delays[x] * factors[foot]
+        key = (float(vehicle.wheel_x_m[w]), float(footprint_m[w]))
+        if key not in factors:
+            factor = np.exp(-1j * kappa * key[0]) if key[0] else np.ones(kappa.size, complex)
+            if key[1] > 0:
+                factor *= footprint_factor(kappa, key[1])
+            factors[key] = factor
+        np.multiply(road.spectra[vehicle.wheel_track[w] - 1], factors[key], out=out[w])
     return out
 
 
@@ -260,17 +259,10 @@ def core_response(
         return np.stack([getattr(v, name) for v in vehicles])
 
     rows = np.concatenate([stack("corner_rows"), stack("direct_rows")], axis=1)  # (P,nt,nc)
-    iu, ju = np.triu_indices(nc)
-    # D_ij = K0_ij + i w C0_ij - w^2 M0_ij + sum_t coef_t R_ti R_tj: one real product with
-    # the upper-triangle weights W (P, n_pairs, 3 + nt)
-    W = np.concatenate([stack("core_K")[:, iu, ju, None], stack("core_C")[:, iu, ju, None],
-                        stack("core_M")[:, iu, ju, None],
-                        np.swapaxes(rows[:, :, iu] * rows[:, :, ju], 1, 2)], axis=2)
-    structural = np.any(W != 0.0, axis=(0, 2))
     iw = 1j * omega
     w2 = omega * omega
     # per-wheel coefficients, computed once per distinct parameter set of a wheel (the two
-    # sides of an axle, the axles of a group usually share theirs)
+    # sides of an axle, the axles of a group usually share theirs): its "kind"
     ks, cs = stack("corner_stiffness_N_m"), stack("corner_damping_Ns_m")
     mu = stack("corner_mass_kg")
     kt, ct = stack("tire_stiffness_N_m"), stack("tire_damping_Ns_m")
@@ -282,6 +274,14 @@ def core_response(
         kinds.append(keys.setdefault(key.tobytes(), len(keys)))
         if kinds[-1] == len(values):
             values.append(tuple(col[:, None] for col in key))
+    direct_keys: dict[bytes, int] = {}
+    direct_kinds: list[int] = []
+    t_direct: list[CArray] = []
+    for w in dw:
+        key = np.stack([kt[:, w], ct[:, w]])
+        direct_kinds.append(direct_keys.setdefault(key.tobytes(), len(direct_keys)))
+        if direct_kinds[-1] == len(t_direct):
+            t_direct.append(kt[:, w, None] + iw * ct[:, w, None])
     # corner j: e = s v / d, g = s t / d (eliminated unsprung mass), force F = a Z - g p,
     # stroke p - u = (v p - t Z) / d; direct wheel: F = t (Z - p)
     coef_e, coef_g, coef_a, coef_v, coef_t, coef_d = [], [], [], [], [], []
@@ -296,19 +296,35 @@ def core_response(
         coef_v.append(v_)
         coef_t.append(t_)
         coef_d.append(d_)
-    t_direct = [kt[:, w, None] + iw * ct[:, w, None] for w in dw]
+    # D_ij = K0_ij + i w C0_ij - w^2 M0_ij + sum_kinds coef_k sum_{t of kind k} R_ti R_tj:
+    # one real product with the upper-triangle weights W (P, n_pairs, 3 + n_kinds); a left-
+    # right symmetric vehicle's bounce-roll weights cancel exactly (structural zeros)
+    iu, ju = np.triu_indices(nc)
+    n_kinds = len(values) + len(t_direct)
+    W = np.zeros((P, iu.size, 3 + n_kinds))
+    W[:, :, 0] = stack("core_K")[:, iu, ju]
+    W[:, :, 1] = stack("core_C")[:, iu, ju]
+    W[:, :, 2] = stack("core_M")[:, iu, ju]
+    products = rows[:, :, iu] * rows[:, :, ju]  # (P, nt, n_pairs)
+    for j in range(nco):
+        W[:, :, 3 + kinds[j]] += products[:, j]
+    for j in range(dw.size):
+        W[:, :, 3 + len(values) + direct_kinds[j]] += products[:, nco + j]
+    structural = np.any(W != 0.0, axis=(0, 2))
     nt = nco + dw.size
-    coef = np.empty((P, 3 + nt, F), dtype=complex)
+    coef = np.empty((P, 3 + n_kinds, F), dtype=complex)
     coef[:, 0] = 1.0
     coef[:, 1] = iw
     coef[:, 2] = -w2
+    for k, e in enumerate(coef_e):
+        coef[:, 3 + k] = e
+    for k, t in enumerate(t_direct):
+        coef[:, 3 + len(values) + k] = t
     gain = np.empty((P, nt, F), dtype=complex)
     for j, w in enumerate(cw):
-        coef[:, 3 + j] = coef_e[kinds[j]]
         np.multiply(coef_g[kinds[j]], Z[:, w], out=gain[:, j])
     for j, w in enumerate(dw):
-        coef[:, 3 + nco + j] = t_direct[j]
-        np.multiply(t_direct[j], Z[:, w], out=gain[:, nco + j])
+        np.multiply(t_direct[direct_kinds[j]], Z[:, w], out=gain[:, nco + j])
     pairs = _real_matmul(W, coef)  # (P, n_pairs, F)
     rhs = _real_matmul(np.swapaxes(rows, 1, 2), gain)  # (P, nc, F)
     entries: list[list[CArray | None]] = [[None] * nc for _ in range(nc)]
@@ -324,7 +340,7 @@ def core_response(
         forces[:, w] = coef_a[k] * Z[:, w] - coef_g[k] * pq[:, j]
         stroke[:, w] = (coef_v[k] * pq[:, j] - coef_t[k] * Z[:, w]) / coef_d[k]
     for j, w in enumerate(dw):
-        forces[:, w] = t_direct[j] * (Z[:, w] - pq[:, nco + j])
+        forces[:, w] = t_direct[direct_kinds[j]] * (Z[:, w] - pq[:, nco + j])
     return forces, qc, stroke
 
 
@@ -340,10 +356,19 @@ def generic_force_spectra(omega: Array, vehicle: AssembledVehicle, z_wheels: CAr
 
 
 def _std(road: RoadSpectrum, spectra: CArray, speed_m_s: float, first: int) -> Array:
-    """Standard deviation of each row of `spectra` over the statistics window."""
+    """Standard deviation of each row of `spectra` over the statistics window (Parseval for
+    the periodic boundaries, as :func:`pitchroll.spectral.statistics`)."""
     if spectra.shape[0] == 0:
         return np.zeros(0)
-    return statistics(road, spectra, speed_m_s, first, histories=False)[0]
+    if not road.setup.periodic:
+        return statistics(road, spectra, speed_m_s, first, histories=False)[0]
+    n = road.n_fft
+    weight = np.full(spectra.shape[-1], 2.0)
+    weight[0] = 0.0  # the mean is not part of the standard deviation
+    if n % 2 == 0:
+        weight[-1] = 0.0
+    power = spectra.real**2 + spectra.imag**2
+    return np.asarray(np.sqrt(power @ weight) / n, dtype=float)
 
 
 def analyze(
@@ -452,8 +477,20 @@ def _result(
     from pitchroll.bandwidth import wheel_hop_hz
 
     first = st.first_sample
-    f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
-                                              histories=histories)
+    if road.setup.periodic and not histories:
+        # Parseval as spectral.statistics, |i w F|^2 = w^2 |F|^2 from one power spectrum
+        n = road.n_fft
+        weight = np.full(omega.size, 2.0)
+        weight[0] = 0.0
+        if n % 2 == 0:
+            weight[-1] = 0.0
+        power = forces.real**2 + forces.imag**2
+        f_std = np.sqrt(power @ weight) / n
+        r_std = np.sqrt(power @ (weight * omega**2)) / n
+        f_hist = r_hist = None
+    else:
+        f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
+                                                  histories=histories)
     if f_hist is None:  # the lift-off check needs the force over the window
         check = np.fft.irfft(forces, n=road.n_fft, axis=-1)[..., first : road.n_data]
     else:

@@ -159,3 +159,20 @@ def test_wim_text_and_errors(profiles: tuple[str, str, str], tmp_path: Path) -> 
                                               "--half-width", "-1"))
     assert ".csv" in one_error(invoke("wim", profiles[0], "--at", "100", "--out",
                                       str(tmp_path / "x.txt")))
+
+
+def test_fleet_several_profiles_rank_the_network(profiles: tuple[str, str, str],
+                                                 tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    import pandas as pd
+
+    monkeypatch.setenv("MPLCONFIGDIR", str(tmp_path / "mpl"))
+    out = tmp_path / "net"
+    r = invoke("fleet", profiles[0], profiles[1], "--fleet", EXAMPLE, "--out", str(out))
+    assert r.exit_code == 0, r.output
+    table = pd.read_csv(out / "worst_stretches.csv")
+    per_road = [pd.read_csv(out / name / "hotspots.csv") for name in ("road_a", "road_b")]
+    assert len(table) == sum(len(t) for t in per_road)
+    assert list(table["rank"]) == list(range(1, len(table) + 1))
+    assert table["peak_amplification"].is_monotonic_decreasing
+    assert {Path(p).name for p in table["profile"]} == {"road_a.csv", "road_b.csv"}

@@ -477,3 +477,34 @@ def test_whole_vehicle_fleet_file_and_payload(tmp_path: Path, smooth_road: RoadP
     with pytest.raises(VehicleError, match=r"fleet.vehicle\[2\].model"):
         fleet.load_fleet(write(tmp_path, text.replace('count = 10', 'model = "axle"\n'
                                                       'count = 10')))
+
+
+# ------------------------------------------------------------------ many roads
+def test_network_serial_and_on_dask_rank_the_worst_stretches(tmp_path: Path) -> None:
+    from pitchroll.io import write_profile
+
+    paths = []
+    for seed in (5, 6):
+        road = synthesize(300.0, DX, iso_class="A", coherence="isotropic", seed=seed,
+                          band_cycles_per_m=(0.02, 2.0))
+        paths.append(tmp_path / f"r{seed}.csv")
+        write_profile(road, paths[-1])
+    fl = fleet.Fleet(entries=(fleet.FleetEntry("axle", SEED, "axle", None,
+                                               (fleet.Case(1.0, 20.0, 10.0),)),))
+    summaries, table = fleet.network(paths, fl, footprint_m=0.0, workers=1)
+    assert [Path(s["profile"]).name for s in summaries] == ["r5.csv", "r6.csv"]
+    n = sum(len(s["all_hotspots"]) for s in summaries)
+    assert len(table) == n and list(table["rank"]) == list(range(1, n + 1))
+    assert np.all(np.diff(table["peak_amplification"].to_numpy()) <= 0)
+    assert table["peak_amplification"].iloc[0] == pytest.approx(
+        max(s["peak_amplification"] for s in summaries))
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None,
+        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, silence_logs=50,
+        local_directory=str(tmp_path / "dask"),
+    ) as cluster, distributed.Client(cluster, set_as_default=False) as client:
+        on_dask, table2 = fleet.network(paths, fl, client=client, footprint_m=0.0, workers=1)
+    assert [s["peak_amplification"] for s in on_dask] == [s["peak_amplification"]
+                                                          for s in summaries]
+    assert table2.equals(table)

@@ -1474,3 +1474,108 @@ def write_outputs(fmap: FleetMap, info: dict[str, Any], folder: str | Path,
     with atomic_path(files["summary.json"]) as tmp:
         tmp.write_text(json.dumps({**info, "files": files}, indent=1, allow_nan=False) + "\n")
     return files
+
+
+# =============================================================================== many roads
+def road_summary(path: str | Path, fleet: Fleet, *, exponent: float = DEFAULT_EXPONENT,
+                 boundary: str = "closed", footprint_m: float | None = None,
+                 out_dir: str | Path | None = None, reading: dict[str, Any] | None = None,
+                 workers: int | None = None) -> dict[str, Any]:
+    """Read one road, map the fleet on it and reduce it to its summary (with every hot spot).
+
+    Runs wherever it is called: in this process or on a Dask worker (:func:`network`).
+
+    Parameters
+    ----------
+    path : str or Path
+        Profile file.
+    fleet : Fleet
+    exponent : float
+        n of (F2) [-].
+    boundary : {"closed", "lead-in", "periodic"}
+    footprint_m : float, optional
+        Tire footprint [m].
+    out_dir : str or Path, optional
+        Also write the road's files there (:func:`write_outputs`).
+    reading : dict, optional
+        Keywords of :func:`pitchroll.io.read_conditioned` (units, spikes, start_m, ...).
+    workers : int, optional
+        Threads for the road's cases.
+
+    Returns
+    -------
+    dict
+        :func:`summary` plus ``all_hotspots`` (every stretch, ranked).
+    """
+    from pitchroll.io import read_conditioned
+
+    road = read_conditioned(path, **(reading or {}))
+    run = run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_m, workers=workers)
+    fmap = fleet_map(run, exponent)
+    info = summary(fmap, run)
+    if out_dir is not None:
+        info["files"] = write_outputs(fmap, info, out_dir, road)
+    info["all_hotspots"] = list(fmap.hotspots)
+    return info
+
+
+def _road_task(path: str, fleet: Fleet, out_dir: str | Path | None,
+               options: dict[str, Any]) -> dict[str, Any]:
+    return road_summary(path, fleet, out_dir=out_dir, **options)
+
+
+def worst_stretches(summaries: Sequence[dict[str, Any]], count: int | None = None) -> Any:
+    """One ranked table of the hot spots of every road (highest peak amplification first):
+    the network reduced to a list. Columns: ``rank, profile`` and those of
+    :func:`hotspot_table` (``rank_in_profile`` their rank on their own road)."""
+    import pandas as pd
+
+    rows = [{"profile": s["profile"], **h} for s in summaries
+            for h in s.get("all_hotspots", s.get("worst_stretches", []))]
+    columns = ["profile", "rank", "wheel_path", "start_m", "end_m", "length_m", "peak_m",
+               "peak_amplification", "mean_amplification", "damage_share", "top_contributor",
+               "top_contributor_share"]
+    table = pd.DataFrame(rows, columns=columns).rename(columns={"rank": "rank_in_profile"})
+    table = table.sort_values("peak_amplification", ascending=False, kind="stable")
+    table.insert(0, "rank", np.arange(1, len(table) + 1))
+    table = table.reset_index(drop=True)
+    return table if count is None else table.head(count)
+
+
+def network(paths: Sequence[str | Path], fleet: Fleet, *, client: Any = None,
+            out_dirs: Sequence[str | Path | None] | None = None,
+            **options: Any) -> tuple[list[dict[str, Any]], Any]:
+    """:func:`road_summary` for many roads, on a Dask client when given, and their ranked
+    worst stretches.
+
+    Parameters
+    ----------
+    paths : sequence of str or Path
+        Profile files.
+    fleet : Fleet
+    client : dask.distributed.Client, optional
+        Each road is one task (``client.map``); without it the roads run here, one by one.
+    out_dirs : sequence, optional
+        Per road, the folder its files are written to (None: none).
+    **options
+        Passed to :func:`road_summary` (exponent, boundary, footprint_m, reading, workers).
+
+    Returns
+    -------
+    summaries : list of dict
+        One per road, in the order of `paths`.
+    stretches : pandas.DataFrame
+        :func:`worst_stretches` of all of them.
+    """
+    dirs = list(out_dirs) if out_dirs is not None else [None] * len(paths)
+    if len(dirs) != len(paths):
+        raise OptionError(f"{len(dirs)} output folders for {len(paths)} roads")
+    if client is None:
+        summaries = [road_summary(p, fleet, out_dir=d, **options)
+                     for p, d in zip(paths, dirs, strict=True)]
+    else:
+        # the options go as one argument: submit() has keywords of its own (workers, ...)
+        futures = [client.submit(_road_task, str(p), fleet, d, options, pure=False)
+                   for p, d in zip(paths, dirs, strict=True)]
+        summaries = list(client.gather(futures))
+    return summaries, worst_stretches(summaries)

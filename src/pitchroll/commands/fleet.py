@@ -61,8 +61,9 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
     load, aggregate force (sum of (P/P_ref)^n, P_ref = 40 kN, the 80 kN ESAL axle's wheel)
     and its amplification over static loads, hot spots, and a summary.
 
-    Writes map.csv, map.nc, hotspots.csv, map.png and summary.json into OUT (into
-    OUT/<profile name>/ for each of several profiles).
+    Writes map.csv, map.nc, hotspots.csv, map.png and summary.json into OUT; for several
+    profiles into OUT/<profile name>/ each, with OUT/worst_stretches.csv ranking the hot
+    spots of all of them and OUT/summary.json listing the roads.
     """
     from pitchroll import fleet as fl
     from pitchroll.errors import OptionError
@@ -80,7 +81,7 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
     footprint = footprint_from_context()
     folders = _folders(out, profiles)
     results = []
-    for road in roads:
+    for road in roads:  # everything computed before anything is written
         run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint,
                            workers=workers)
         fmap = fl.fleet_map(run, exponent)
@@ -91,14 +92,24 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
     summaries = []
     for (road, fmap, info), folder in zip(results, folders, strict=True):
         info["files"] = fl.write_outputs(fmap, info, folder, road)
+        info["all_hotspots"] = list(fmap.hotspots)
         summaries.append(info)
     if len(summaries) > 1:
+        import json
+
         from pitchroll.export import atomic_path
 
+        stretches = fl.worst_stretches(summaries)
+        with atomic_path(out / "worst_stretches.csv") as tmp:
+            stretches.to_csv(tmp, index=False, float_format="%.10g")
+        for info in summaries:
+            info.pop("all_hotspots")
         with atomic_path(out / "summary.json") as tmp:
-            import json
-
-            tmp.write_text(json.dumps({"roads": summaries}, indent=1, allow_nan=False) + "\n")
+            tmp.write_text(json.dumps({"roads": summaries,
+                                       "worst_stretches": str(out / "worst_stretches.csv")},
+                                      indent=1, allow_nan=False) + "\n")
+    for info in summaries:
+        info.pop("all_hotspots", None)
     if as_json:
         emit_json({"out": str(out), "roads": summaries})
         return

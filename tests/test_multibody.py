@@ -279,3 +279,15 @@ def test_solve_symmetric_pivots_where_it_must() -> None:
     expected = np.linalg.solve(a, b[..., None])[..., 0].T
     assert np.all(np.isfinite(x))
     assert np.abs(x - expected).max() < 1e-10 * np.abs(expected).max()
+
+
+def test_sweep_points_payload() -> None:
+    prof = road()
+    desc = load_whole_vehicle("vbi2d-2a3-3d")
+    points, results = multibody.sweep_points(prof, desc, 20.0,
+                                             {"body.2.mass": [20000.0, 31450.0, 40000.0]})
+    assert [p["body.2.mass"] for p in points] == [20000.0, 31450.0, 40000.0]
+    loads = [r.static_load_N.sum() for r in results]
+    assert np.diff(loads) == pytest.approx(np.diff([20000.0, 31450.0, 40000.0]) * 9.80665)
+    same = multibody.analyze(prof, desc, 20.0, histories=False)
+    assert close(results[1].force_std_N, same.force_std_N, 1e-12)

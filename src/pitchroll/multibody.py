@@ -766,3 +766,32 @@ def simulate(
 
         result = replace(result, warnings=tuple(lines))
     return result
+
+
+def sweep_points(
+    profile: RoadProfile,
+    description: WholeVehicle,
+    speed_m_s: float,
+    grid: dict[str, Sequence[Any]],
+    **kwargs: Any,
+) -> tuple[list[dict[str, Any]], list[Result]]:
+    """A whole vehicle over the Cartesian grid of field values (``body.2.mass``,
+    ``axle.3.suspension_stiffness``, ``track_width``: :meth:`WholeVehicle.with_values`).
+
+    Every point is validated and assembled, then all points run through
+    :func:`analyze_many` (one conditioning, one road spectrum, shared wheel inputs).
+    `kwargs` go to :func:`analyze_many`.
+
+    Returns
+    -------
+    points : list of dict
+        The field values of each point, in grid order (the last key varying fastest).
+    results : list of Result
+    """
+    import itertools
+
+    names = list(grid)
+    points = [dict(zip(names, combo, strict=True))
+              for combo in itertools.product(*(grid[k] for k in names))]
+    vehicles = [assemble(description.with_values(p)) for p in points]
+    return points, analyze_many(profile, vehicles, speed_m_s, **kwargs)

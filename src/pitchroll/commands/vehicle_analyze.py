@@ -1,0 +1,90 @@
+"""``pitchroll analyze`` for whole vehicles (``--model vehicle``, or a whole-vehicle file):
+parse, call :mod:`pitchroll.multibody`, print. Called by :mod:`pitchroll.commands.analyze`."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import click
+
+from pitchroll.errors import OptionError, VehicleError
+
+
+def wants_whole_vehicle(model: str | None, vehicle_spec: str) -> bool:
+    """True when the command is about a whole vehicle: ``--model vehicle``, or no
+    ``--model`` and a whole-vehicle file or preset; refuses the mixes with one line."""
+    from pitchroll.assembly import is_whole_vehicle
+
+    whole = is_whole_vehicle(vehicle_spec)
+    if model == "vehicle":
+        if not whole:
+            raise VehicleError(
+                f"{vehicle_spec}: --model vehicle needs a whole vehicle ([[vehicle.body]] and "
+                "[[vehicle.axle]] tables, or a preset such as vbi2d-2a3-3d); this is a "
+                "two-contact vehicle: use --model axle, bicycle or quarter"
+            )
+        return True
+    if whole:
+        if model is not None:
+            raise OptionError(
+                f"{vehicle_spec} is a whole vehicle: use --model vehicle (or leave --model "
+                f"out), not --model {model}"
+            )
+        return True
+    return False
+
+
+def run(
+    profile: str,
+    vehicle_spec: str,
+    speed_m_s: float,
+    *,
+    alpha: float | None,
+    beta: float | None,
+    spacing: float | None,
+    boundary: str,
+    lead_in_m: float | None,
+    solver: str,
+    as_json: bool,
+    histories_path: str | None,
+    units: str | None,
+) -> None:
+    """Analyze a whole vehicle on `profile` and print the table or the JSON object."""
+    for option, value in (("--alpha", alpha), ("--beta", beta), ("--spacing", spacing)):
+        if value is not None:
+            raise OptionError(
+                f"{option} does not apply to a whole vehicle: its geometry and inertias are "
+                "in the vehicle file (edit it, or use sweep --set)"
+            )
+    from pitchroll import multibody
+    from pitchroll.assembly import assemble, load_whole_vehicle
+    from pitchroll.commands._common import emit_json, read_profile_file
+    from pitchroll.export import check_outputs
+
+    check_outputs([("--histories", histories_path)], inputs=[profile])
+    vehicle = assemble(load_whole_vehicle(vehicle_spec))
+    ctx = click.get_current_context(silent=True)
+    footprint = ctx.meta.get("pitchroll.footprint") if ctx is not None else None
+    road = read_profile_file(profile, units)
+    kwargs: dict[str, Any] = dict(boundary=boundary, lead_in_m=lead_in_m,
+                                  footprint_m=footprint, histories=histories_path is not None)
+    if solver == "spectral":
+        result = multibody.analyze(road, vehicle, speed_m_s, **kwargs)
+    else:
+        result = multibody.simulate(road, vehicle, speed_m_s, **kwargs)
+    if histories_path is not None:
+        from pitchroll.export import write_histories_csv
+
+        write_histories_csv(result, histories_path)
+    if as_json:
+        emit_json(result.to_dict())
+        return
+    click.echo(result.table())
+    for body in result.extras.get("bodies", []):
+        parts = [f"bounce {1e3 * body['bounce_rms_m']:.3g} mm"]
+        if body["pitch_rms_rad"] is not None:
+            parts.append(f"pitch {1e3 * body['pitch_rms_rad']:.3g} mrad")
+        if body["roll_rms_rad"] is not None:
+            parts.append(f"roll {1e3 * body['roll_rms_rad']:.3g} mrad")
+        parts.append(f"vertical acceleration {body['acceleration_rms_m_s2']:.3g} m/s^2")
+        click.echo(f"body {body['name']} (rms): " + ", ".join(parts))

@@ -66,7 +66,7 @@ tire-force amplitude of about 1e-9 of the static load). The last loop is reporte
 With moderate lift-off the response repeats after one loop (an ISO 8608 class D road at
 80 km/h, wheels in the air 23 % of the time). Wheels that bounce much of the time
 (class E and rougher at 80 km/h, the Belgian block) make an impact oscillator whose
-response can be subharmonic (a 2-loop period on the 2 in RMS course) or chaotic: no loop
+response can be subharmonic or chaotic (the 2 and 4 in RMS courses at 80 km/h): no loop
 repeats the one before. After :data:`MAX_PERIODS` loops the statistics are then pooled
 over the last :data:`STATISTICS_LOOPS` loops, the histories are those of the last loop,
 and a warning says so, with the loop-to-loop spread of DLC. In that regime the force

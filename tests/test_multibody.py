@@ -291,3 +291,33 @@ def test_sweep_points_payload() -> None:
     assert np.diff(loads) == pytest.approx(np.diff([20000.0, 31450.0, 40000.0]) * 9.80665)
     same = multibody.analyze(prof, desc, 20.0, histories=False)
     assert close(results[1].force_std_N, same.force_std_N, 1e-12)
+
+
+def test_quarter_car_is_a_special_case() -> None:
+    # one body on one axle in the pitch plane is the quarter car of the two-contact model
+    # (alpha = 0: the whole sprung mass on contact 1)
+    v = UNEVEN.with_values(alpha=0.0)
+    desc = parse({
+        "wheel_paths": 1,
+        "body": [{"name": "b", "mass": v.sprung_mass, "x": 0.0}],
+        "axle": [{"body": "b", "x": 0.0, "unsprung_mass": v.unsprung_mass[0],
+                  "suspension_stiffness": v.suspension_stiffness[0],
+                  "suspension_damping": v.suspension_damping[0],
+                  "tire_stiffness": v.tire_stiffness[0], "tire_damping": v.tire_damping[0]}],
+    }, "quarter")
+    prof = road(tracks=1, n=8192)
+    for boundary in ("closed", "lead-in"):
+        ref = spectral.analyze(prof, v, "quarter", 15.0, boundary=boundary, footprint_m=0.0)
+        got = multibody.analyze(prof, desc, 15.0, boundary=boundary, footprint_m=0.0)
+        assert close(got.force_std_N, ref.force_std_N, 1e-10)
+        assert close(got.rate_std_N_per_s, ref.rate_std_N_per_s, 1e-10)
+
+
+def test_hitch_is_exact() -> None:
+    v = assemble(load_whole_vehicle("vbi2d-2a3-3d"))
+    tractor = v.point_row("tractor", 2.65, 0.0)
+    trailer = v.point_row("semitrailer", 2.65, 0.0)
+    assert np.array_equal(tractor, trailer)  # for every motion q_r: the constraint holds
+    # ... and only there (roll is not coupled: off the centreline the points differ)
+    assert not np.allclose(v.point_row("tractor", 2.65, 0.5),
+                           v.point_row("semitrailer", 2.65, 0.5))

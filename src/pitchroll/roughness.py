@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
@@ -728,12 +728,12 @@ class ISOFit:
     waviness: NDArray[np.float64]
     iso_class: tuple[str | None, ...]
     band_cycles_per_m: tuple[float, float]
-    usable_band_cycles_per_m: tuple[float, float] = (math.nan, math.nan)
-    n_bands: int = 0
-    residual_dex: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
-    nominal_class: tuple[str | None, ...] = ()
-    quality: tuple[str, ...] = ()
-    reasons: tuple[tuple[str, ...], ...] = ()
+    usable_band_cycles_per_m: tuple[float, float]
+    n_bands: int
+    residual_dex: NDArray[np.float64]
+    nominal_class: tuple[str | None, ...]
+    quality: tuple[str, ...]
+    reasons: tuple[tuple[str, ...], ...]
 
     def describe(self, track: int) -> str:
         """One line on one track's class and fit, e.g. ``"ISO 8608 class B (w 2.44 ...)"``."""

@@ -508,3 +508,23 @@ def test_network_serial_and_on_dask_rank_the_worst_stretches(tmp_path: Path) -> 
     assert [s["peak_amplification"] for s in on_dask] == [s["peak_amplification"]
                                                           for s in summaries]
     assert table2.equals(table)
+
+
+# ------------------------------------------------------------------ report section
+def test_report_section(tmp_path: Path, smooth_road: RoadProfile) -> None:
+    from matplotlib.figure import Figure
+
+    def png(fig: Figure, path: Path) -> str:
+        fig.savefig(path)
+        return "png-data"
+
+    one_track = RoadProfile(smooth_road.elevation_m[:1], DX, source="one track")
+    fl = fleet.Fleet(entries=(fleet.FleetEntry("seed axle", SEED, "axle", None,
+                                               (fleet.Case(1.0, 20.0, 10.0),)),))
+    html, figures = fleet.report_section([("a", smooth_road), ("b", one_track)], fl, tmp_path,
+                                         png, lambda: Figure())
+    assert html.startswith("<h2>Fleet")
+    assert "<td>a</td>" in html and "no fleet map" in html and "one track" in html
+    assert [f[3] for f in figures] == ["fleet_map_a.csv"] and figures[0][2] == "png-data"
+    assert {p.name for p in tmp_path.iterdir()} == {"fleet_map_a.csv", "fleet_hotspots_a.csv",
+                                                   "fleet_map_a.png"}

@@ -39,7 +39,7 @@ decayed), ``lead-in`` from rest.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -772,7 +772,7 @@ def sweep_points(
     profile: RoadProfile,
     description: WholeVehicle,
     speed_m_s: float,
-    grid: dict[str, Sequence[Any]],
+    grid: Mapping[str, Sequence[Any]],
     **kwargs: Any,
 ) -> tuple[list[dict[str, Any]], list[Result]]:
     """A whole vehicle over the Cartesian grid of field values (``body.2.mass``,

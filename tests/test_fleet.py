@@ -49,7 +49,8 @@ def run(profile: RoadProfile, entries: list[tuple], boundary: str = "closed",
         fleet.FleetEntry(label=f"type {i + 1}", vehicle=v, model=m, spacing_m=s,
                          cases=(fleet.Case(1.0, kmh / 3.6, c),))
         for i, (v, m, s, kmh, c) in enumerate(entries)))
-    return fleet.run_fleet(profile, fl, boundary=boundary, footprint_m=footprint, workers=1)
+    return fleet.run_fleet(profile, fl, boundary=boundary, footprint_m=footprint, workers=1,
+                           keep_histories=True)
 
 
 # ------------------------------------------------------------------ loads on the road

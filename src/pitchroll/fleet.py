@@ -783,7 +783,8 @@ class Passage:
     case : Case
     loads : WheelLoads
     result : Result
-        The spectral solution (histories of the force only, the rates dropped).
+        The spectral solution: its statistics, and its force history only when the run
+        kept it (``run_fleet(keep_histories=True)``); the rates are always dropped.
     """
 
     entry: int
@@ -892,7 +893,8 @@ def _loaded(entry: FleetEntry, factor: float) -> Any:
 
 
 def run_fleet(profile: RoadProfile, fleet: Fleet, *, boundary: str = "closed",
-              footprint_m: float | None = None, workers: int | None = None) -> FleetRun:
+              footprint_m: float | None = None, workers: int | None = None,
+              keep_histories: bool = False) -> FleetRun:
     """Solve every type, payload and speed of `fleet` on `profile` and map the loads (F1).
 
     Parameters
@@ -905,6 +907,9 @@ def run_fleet(profile: RoadProfile, fleet: Fleet, *, boundary: str = "closed",
     workers : int, optional
         Threads solving cases at once (default: the machine's cores); the FFTs release
         the interpreter lock.
+    keep_histories : bool
+        Keep each result's force history besides its loads on the road (twice the memory);
+        by default the results keep their statistics only.
     """
     jobs = [(i, e, c) for i, e in enumerate(fleet.entries) for c in e.cases]
     needs_two = [e.label for e in fleet.entries if e.model == "axle" or any(
@@ -918,8 +923,10 @@ def run_fleet(profile: RoadProfile, fleet: Fleet, *, boundary: str = "closed",
     def one(job: tuple[int, FleetEntry, Case]) -> Passage:
         i, e, c = job
         result = solve_case(profile, e, c, boundary=boundary, footprint_m=footprint_m)
-        return Passage(entry=i, label=e.label, case=c,
-                       loads=wheel_loads(result, profile.x0_m), result=result)
+        loads = wheel_loads(result, profile.x0_m)
+        if not keep_histories:
+            result = replace(result, force_N=None, distance_m=None)
+        return Passage(entry=i, label=e.label, case=c, loads=loads, result=result)
 
     n_workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     with warnings.catch_warnings(record=True) as caught:  # one summary instead of one per case

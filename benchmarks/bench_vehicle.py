@@ -8,8 +8,9 @@ Measured in this process (best of a few repeats), each against a baseline of the
 - against a plain batched generic solve per frequency of the same model
   (``numpy.linalg.solve`` of the 15 x 15 system, :func:`multibody.generic_force_spectra`);
 - against ``scipy.signal.lsim`` of the same model's state space (target: >= 20x);
-- a 100-value stiffness sweep (axle 3) through ``multibody.analyze_many`` against 100 single
-  ``analyze`` calls;
+- a 100-value stiffness sweep (axle 3) through ``multibody.sweep_points`` (one conditioning
+  and road spectrum, shared wheel inputs, no body outputs) against 100 single ``analyze``
+  calls;
 - whole ``pitchroll analyze`` processes (``--json``), whole vehicle against the axle model,
   when the CLI takes whole vehicles.
 
@@ -105,13 +106,14 @@ def main() -> None:
     vehicles = [assemble(desc.with_values({"axle.3.suspension_stiffness": float(k)}))
                 for k in values]
     t0 = time.perf_counter()
-    many = multibody.analyze_many(road, vehicles, SPEED)
+    _, many = multibody.sweep_points(road, desc, SPEED,
+                                     {"axle.3.suspension_stiffness": list(values)})
     t_many = time.perf_counter() - t0
     t0 = time.perf_counter()
     single = [multibody.analyze(road, x, SPEED, histories=False) for x in vehicles]
     t_single = time.perf_counter() - t0
     same = max(np.max(np.abs(a.dlc / b.dlc - 1)) for a, b in zip(many, single, strict=True))
-    print(f"  100-value stiffness sweep: analyze_many {t_many:6.2f} s, 100 analyze calls "
+    print(f"  100-value stiffness sweep: sweep_points {t_many:6.2f} s, 100 analyze calls "
           f"{t_single:6.2f} s, ratio {t_single / t_many:4.2f}x (DLC equal to {same:.1e})")
     with tempfile.TemporaryDirectory() as tmp:
         path = write_road(Path(tmp) / "road.csv", n)

@@ -113,3 +113,33 @@ def test_bad_file_and_one_track(tmp_path: Path) -> None:
     assert code == 2 and out == ""
     assert err.strip().startswith(f"pitchroll: error: {bad}: axle 4")
     assert "front to rear" in err and len(err.strip().splitlines()) == 1
+
+
+def test_sweep_whole_vehicle(tmp_path: Path) -> None:
+    road = csv_road(tmp_path / "road.csv")
+    code, out, err = run(["sweep", str(road), "--model", "vehicle", "--vehicle", "vbi2d-2a3-3d",
+                          "--speed", "80", "--set", "axle.3.suspension_stiffness=5e5:1e6:3",
+                          "--json"])
+    assert code == 0, err
+    data = json.loads(out)
+    assert len(data["points"]) == 3 and len(data["wheels"]) == 10
+    assert [p["axle.3.suspension_stiffness"] for p in data["points"]] == [5e5, 7.5e5, 1e6]
+    # the middle point is the preset itself (750 kN/m on axle 3)
+    ref = multibody.analyze(read_conditioned(str(road)), load_whole_vehicle("vbi2d-2a3-3d"),
+                            80 / 3.6, histories=False)
+    assert np.allclose(data["points"][1]["dlc"], ref.dlc, rtol=1e-12)
+    out_csv = tmp_path / "sweep.csv"
+    code, out, err = run(["sweep", str(road), "--model", "vehicle", "--vehicle", "vbi2d-2a3-3d",
+                          "--speed", "80", "--set", "body.2.mass=20000,30000",
+                          "--out", str(out_csv)])
+    assert code == 0, err
+    lines = out_csv.read_text().splitlines()
+    assert len(lines) == 1 + 2 * 10 and "body.2.mass" in lines[0]
+
+
+def test_sweep_bad_field(tmp_path: Path) -> None:
+    road = csv_road(tmp_path / "road.csv")
+    code, out, err = run(["sweep", str(road), "--model", "vehicle", "--vehicle", "vbi2d-2a3-3d",
+                          "--speed", "80", "--set", "axle.9.tire_stiffness=1e6,2e6"])
+    assert code == 2 and out == ""
+    assert err.startswith("pitchroll: error: --set axle.9.tire_stiffness") and "axle 9" in err

@@ -423,12 +423,14 @@ def analyze_many(
     footprint_m: float | None = None,
     histories: bool = False,
     points: Sequence[tuple[str, float, float]] = (),
+    body_outputs: bool = True,
 ) -> list[Result]:
     """:func:`analyze` for parameter sets of one structure (a sweep), sharing the profile's
     conditioning and spectrum, the wheels' delayed inputs and the solve's batching.
 
     The set-up (lead-in, pad) is that of the first vehicle's slowest mode and the longest
-    pad, so every point of a sweep uses the same window.
+    pad, so every point of a sweep uses the same window. ``body_outputs=False`` leaves the
+    body motions out of ``extras`` (a sweep's points need the wheel forces only).
     """
     if not vehicles:
         return []
@@ -456,7 +458,7 @@ def analyze_many(
         forces, q, stroke = core_response(omega, chunk, zc)
         for p, v in enumerate(chunk):
             out.append(_result(profile, st, road, v, speed_m_s, feet[a + p], forces[p], q[p],
-                               stroke[p], omega, histories, points))
+                               stroke[p], omega, histories, points if body_outputs else None))
     return out
 
 
@@ -472,7 +474,7 @@ def _result(
     stroke: CArray,
     omega: Array,
     histories: bool,
-    points: Sequence[tuple[str, float, float]],
+    points: Sequence[tuple[str, float, float]] | None,
 ) -> Result:
     from pitchroll.bandwidth import wheel_hop_hz
 
@@ -497,7 +499,8 @@ def _result(
         check = f_hist
     static = v.static_load_N
     lift = np.mean(static[:, None] + check <= 0.0, axis=-1)
-    extras = body_outputs(road, v, speed_m_s, first, q, stroke, omega, points)
+    extras = ({} if points is None
+              else body_outputs(road, v, speed_m_s, first, q, stroke, omega, points))
     hop = wheel_hop_hz(v.M, v.K)
     warnings: list[str] = []
     result = Result(
@@ -794,4 +797,5 @@ def sweep_points(
     points = [dict(zip(names, combo, strict=True))
               for combo in itertools.product(*(grid[k] for k in names))]
     vehicles = [assemble(description.with_values(p)) for p in points]
+    kwargs.setdefault("body_outputs", False)
     return points, analyze_many(profile, vehicles, speed_m_s, **kwargs)

@@ -90,13 +90,16 @@ def axle_groups(offsets_m: Sequence[float], spacing_m: float = GROUP_SPACING_M) 
 
 
 def _stats(values: FArray, weights: FArray) -> dict[str, float]:
+    """Weighted mean, standard deviation, root mean square and the 2.5, 5, 50, 95 and 97.5 %
+    points (inverted CDF) of `values`."""
     w = weights / weights.sum()
     mean = float(w @ values)
     std = float(np.sqrt(max(w @ (values - mean) ** 2, 0.0)))
-    lo = float(weighted_quantile(values[:, None], w, 0.025)[0])
-    hi = float(weighted_quantile(values[:, None], w, 0.975)[0])
-    return {"mean": mean, "std": std, "p2_5": lo, "p97_5": hi,
-            "rms": float(np.sqrt(mean**2 + std**2))}
+    out = {"mean": mean, "std": std, "rms": float(np.sqrt(mean**2 + std**2))}
+    for name, q in (("p2_5", 0.025), ("p5", 0.05), ("p50", 0.5), ("p95", 0.95),
+                    ("p97_5", 0.975)):
+        out[name] = float(weighted_quantile(values[:, None], w, q)[0])
+    return out
 
 
 @dataclass(frozen=True)

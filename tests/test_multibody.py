@@ -9,7 +9,7 @@ import pytest
 
 from pitchroll import multibody, spectral
 from pitchroll.assembly import WholeVehicle, assemble, load_whole_vehicle, parse
-from pitchroll.errors import ProfileError
+from pitchroll.errors import OptionError, ProfileError
 from pitchroll.profile import RoadProfile
 from pitchroll.vehicle import Vehicle, preset
 
@@ -321,3 +321,57 @@ def test_hitch_is_exact() -> None:
     # ... and only there (roll is not coupled: off the centreline the points differ)
     assert not np.allclose(v.point_row("tractor", 2.65, 0.5),
                            v.point_row("semitrailer", 2.65, 0.5))
+
+
+B_DOUBLE = {
+    "name": "b-double", "wheel_paths": 2, "track_width": 1.8,
+    "body": [
+        {"name": "tractor", "mass": 6000.0, "pitch_inertia": 8000.0, "roll_inertia": 3000.0,
+         "x": 1.5},
+        {"name": "lead", "mass": 18000.0, "pitch_inertia": 60000.0, "roll_inertia": 15000.0,
+         "x": 7.0, "hitch": {"body": "tractor", "x": 3.6}},
+        {"name": "rear", "mass": 25000.0, "pitch_inertia": 90000.0, "roll_inertia": 20000.0,
+         "x": 16.0, "hitch": {"body": "lead", "x": 11.5}},
+    ],
+    "group": [
+        # a walking beam whose axles keep their own springs, and a massless one
+        {"name": "lead tandem", "body": "lead", "x": 10.2, "mass": 300.0,
+         "pitch_inertia": 150.0, "suspension_stiffness": 2e6, "suspension_damping": 2e4},
+        {"name": "rear tandem", "body": "rear", "x": 20.2, "mass": 0.0, "pitch_inertia": 0.0,
+         "suspension_stiffness": 2e6, "suspension_damping": 2e4},
+    ],
+    "axle": [
+        {"body": "tractor", "x": 0.0, "unsprung_mass": 700.0, "suspension_stiffness": 4e5,
+         "suspension_damping": 1e4, "tire_stiffness": 1.75e6, "tire_damping": 1e4},
+        {"body": "tractor", "x": 3.6, "unsprung_mass": 1100.0, "suspension_stiffness": 1e6,
+         "suspension_damping": 2e4, "tire_stiffness": 3.5e6, "tire_damping": 1e4},
+        {"body": "lead tandem", "x": 9.5, "unsprung_mass": 750.0, "suspension_stiffness": 3e6,
+         "suspension_damping": 1e4, "tire_stiffness": 3.5e6, "tire_damping": 1e4},
+        {"body": "lead tandem", "x": 10.9, "unsprung_mass": 750.0, "suspension_stiffness": 3e6,
+         "suspension_damping": 1e4, "tire_stiffness": 3.5e6, "tire_damping": 1e4},
+        {"body": "rear tandem", "x": 19.5, "unsprung_mass": 750.0, "suspension_stiffness": 3e6,
+         "suspension_damping": 1e4, "tire_stiffness": 3.5e6, "tire_damping": 1e4},
+        {"body": "rear tandem", "x": 20.9, "unsprung_mass": 750.0, "suspension_stiffness": 3e6,
+         "suspension_damping": 1e4, "tire_stiffness": 3.5e6, "tire_damping": 1e4},
+    ],
+}
+
+
+def test_b_double_chain_of_hitches_and_massless_beam() -> None:
+    desc = parse(B_DOUBLE, "b-double")
+    v = assemble(desc)
+    assert abs(v.static_load_N.sum() / desc.weight_N - 1) < 1e-9
+    # both hitches hold exactly, through the chain
+    assert np.array_equal(v.point_row("tractor", 3.6), v.point_row("lead", 3.6))
+    assert np.array_equal(v.point_row("lead", 11.5), v.point_row("rear", 11.5))
+    prof = road(n=2048)
+    st = multibody.setup(prof, v, 25.0, boundary="periodic")
+    rs = spectral.road_spectrum(st)
+    omega = rs.kappa_rad_per_m * 25.0
+    z = multibody.wheel_spectra(rs, v, v.wheel_footprint_m)
+    fast, _, _ = multibody.core_response(omega, [v], z)
+    generic = multibody.generic_force_spectra(omega, v, z)
+    assert np.abs(fast[0] - generic).max() < 1e-10 * np.abs(generic).max()
+    # the massless beam is the spectral solver's only
+    with pytest.raises(OptionError, match="massless"):
+        multibody.simulate(prof, desc, 25.0)

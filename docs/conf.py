@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import time
+import warnings
 from pathlib import Path
 
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -39,6 +40,7 @@ exclude_patterns = [
     "_build",
     "**/*.ipynb",
     "gallery/GALLERY_HEADER.rst",
+    "api/_others.rst",
     "auto_examples/*.py",
     "auto_examples/*.zip",
     "auto_examples/*.ipynb",
@@ -57,7 +59,31 @@ myst_enable_extensions = ["colon_fence", "dollarmath", "deflist"]
 myst_heading_anchors = 3
 
 # ---- API reference: autosummary pages from the docstrings (numpydoc)
-autosummary_generate = True
+#: Modules not in the API reference: the command line has its own page (sphinx-click).
+API_SKIP = {"pitchroll", "pitchroll.__main__", "pitchroll.cli"}
+
+
+def _write_other_modules() -> None:
+    """List every module of the package that ``api/index.rst`` does not group yet, so that
+    a new module is in the API reference from its first commit on (``api/_others.rst``)."""
+    src = DOCS.parent / "src" / "pitchroll"
+    names = sorted(
+        ".".join(("pitchroll", *p.relative_to(src).with_suffix("").parts)).removesuffix(
+            ".__init__")
+        for p in src.rglob("*.py") if p.relative_to(src).parts[0] not in ("commands", "data")
+    )
+    listed = {line.strip() for line in (DOCS / "api" / "index.rst").read_text().splitlines()}
+    missing = [n for n in names if n not in listed and n not in API_SKIP]
+    text = "" if not missing else (
+        "Other modules\n-------------\n\n.. autosummary::\n   :toctree: generated\n"
+        "   :nosignatures:\n\n" + "".join(f"   {n}\n" for n in missing))
+    target = DOCS / "api" / "_others.rst"
+    if not target.exists() or target.read_text() != text:
+        target.write_text(text)
+
+
+_write_other_modules()
+autosummary_generate = ["api/index.rst", "api/_others.rst"]
 autosummary_imported_members = False
 autodoc_default_options = {"member-order": "bysource"}
 autodoc_typehints = "none"          # the numpydoc "Parameters" carry the types and units
@@ -73,11 +99,18 @@ EXAMPLE_TIME_LIMIT_S = 30.0
 _started: dict[str, float] = {}
 
 
+def _one_line_warning(message: Warning | str, category: type[Warning], filename: str,
+                      lineno: int, line: str | None = None) -> str:
+    return f"{category.__name__}: {message}\n"
+
+
 def _time_limit(gallery_conf: dict, fname: str, when: str) -> None:
     """Fail the build when a gallery example runs longer than the limit."""
     import matplotlib.pyplot as plt
 
     plt.close("all")
+    # a warning is shown as the one line the command line would print, not with its source
+    warnings.formatwarning = _one_line_warning
     if when == "before":
         _started[fname] = time.perf_counter()
         return
@@ -114,7 +147,7 @@ html_static_path: list[str] = []
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,
-    "header_links_before_dropdown": 8,
+    "header_links_before_dropdown": 6,
     "secondary_sidebar_items": ["page-toc"],
     "footer_start": ["copyright"],
     "footer_end": ["sphinx-version"],

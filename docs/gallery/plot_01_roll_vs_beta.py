@@ -53,7 +53,10 @@ quarter = run_sweep(roads, truck, "quarter", [SPEED_M_S], boundary="periodic")
 axle_b = run_sweep([block], truck, "axle", [SPEED_M_S], {"beta": betas}, boundary="periodic")
 quarter_b = run_sweep([block], truck, "quarter", [SPEED_M_S], boundary="periodic")
 
-for fig_no, variable in ((2, "dlc"), (3, "rdf_std")):
+
+
+def figure(fig_no: int, variable: str) -> None:
+    """One of the paper's figures: (a) the synthetic roads, (b) the Belgian block."""
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
     plots.plot_sweep(axle, variable, x="beta", ax=axes[0], quarter=quarter, labels=labels,
                      contacts=(1,), title="(a) synthetic two-track roads, left wheel")
@@ -62,6 +65,17 @@ for fig_no, variable in ((2, "dlc"), (3, "rdf_std")):
                      title="(b) measured Belgian block (10 m, periodic)")
     fig.suptitle(f"Fig. {fig_no}: {'DLC' if variable == 'dlc' else 'std(dF/dt)'} "
                  "against beta, axle (roll) model, 80 km/h")
+
+
+# %%
+# Fig. 2: DLC against beta
+# ------------------------
+figure(2, "dlc")
+
+# %%
+# Fig. 3: std(dF/dt) against beta
+# -------------------------------
+figure(3, "rdf_std")
 
 # %%
 # The numbers behind the conclusions

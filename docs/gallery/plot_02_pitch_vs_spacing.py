@@ -36,16 +36,27 @@ for name, road in (("michalsorel", measured), ("Chrono 1in", course)):
     runs[name] = (run_sweep([road], truck, "bicycle", [SPEED_M_S], grid, boundary="lead-in"),
                   run_sweep([road], truck, "quarter", [SPEED_M_S], boundary="lead-in"))
 
-# %%
-# Fig. 4 (DLC) and Fig. 5 (std(dF/dt))
-# -------------------------------------
-for fig_no, variable in ((4, "dlc"), (5, "rdf_std")):
+
+
+def figure(fig_no: int, variable: str) -> None:
+    """One of the paper's figures: (a) michalsorel, (b) the Chrono course."""
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
     for ax, (name, (bike, quarter)) in zip(axes, runs.items(), strict=True):
         plots.plot_sweep(bike, variable, x="spacing_m", ax=ax, quarter=quarter,
                          labels=[name], title=name)
     fig.suptitle(f"Fig. {fig_no}: {'DLC' if variable == 'dlc' else 'std(dF/dt)'} against "
                  "the contact spacing l, bicycle (pitch) model, 80 km/h")
+
+
+# %%
+# Fig. 4: DLC against the spacing
+# -------------------------------
+figure(4, "dlc")
+
+# %%
+# Fig. 5: std(dF/dt) against the spacing
+# --------------------------------------
+figure(5, "rdf_std")
 
 # %%
 # The numbers

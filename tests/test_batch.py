@@ -10,6 +10,7 @@ logs (silenced), it raised no warning in repeated runs; a new one should be look
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import socket
@@ -142,13 +143,21 @@ def test_refuses_other_parameters_and_foreign_folders(tmp_path: Path, profiles: 
         (["{missing}", *OPTIONS, "--out", "{out}"], "no profile files matched"),
         (["{profiles}", *OPTIONS, "--out", "{file}"], "is a file, not a folder"),
         (["{profiles}", "--model", "tandem", "--speed", "60", "--out", "{out}"], "tandem"),
-        (["{profiles}", "--model", "bicycle", "--speed", "60", "--out", "{out}"], "spacing"),
+        (["{profiles}", "--model", "quarter", "--speed", "60", "--spacing", "2", "--out",
+          "{out}"], "--spacing does not apply"),
         (["{profiles}", *OPTIONS, "--out", "{out}", "--scheduler", "nonsense"], "bad address"),
         (["{profiles}", *OPTIONS, "--out", "{out}", "--scheduler", "tcp://127.0.0.1:{port}",
           "--timeout", "0.5"], "no scheduler answered within 0.5 s"),
         (["{profiles}", *OPTIONS, "--out", "{out}", "--scheduler", "tcp://127.0.0.1:{port}",
           "--workers", "2"], "--workers applies to the embedded cluster"),
         (["{profiles}", *OPTIONS, "--out", "{out}", "--files-per-task", "0"], "files-per-task"),
+        (["{profiles}", *OPTIONS, "--out", "{out}", "--timeout", "nan"], "finite number"),
+        (["{profiles}", *OPTIONS, "--out", "{out}", "--timeout", "1_0"], "finite number"),
+        (["{profiles}", *OPTIONS, "--out", "{out}", "--scheduler", "tls://127.0.0.1:{port}"],
+         "tls:// needs TLS settings"),
+        (["{profiles}", *OPTIONS, "--out", "{out}", "--scheduler", "http://127.0.0.1:{port}"],
+         "a web address"),
+        (["{profiles}", *OPTIONS, "--out", "{out}", "--scheduler", "127.0.0.1"], "missing port"),
     ],
 )
 def test_cli_bad_input_exit_2(tmp_path: Path, profiles: Path, args: list[str],
@@ -160,6 +169,8 @@ def test_cli_bad_input_exit_2(tmp_path: Path, profiles: Path, args: list[str],
     assert result.exit_code == 2, result.output
     assert message in result.output
     assert "Traceback" not in result.output
+    assert len(result.output.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()  # a refused run creates nothing
 
 
 # ---------------------------------------------------------------- embedded LocalCluster
@@ -414,3 +425,270 @@ def test_reading_options_reach_the_workers(tmp_path: Path) -> None:
     assert p.differences(batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s).to_dict())
     with pytest.raises(OptionError, match="keep or remove"):
         batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="warn")
+
+
+# ------------------------------------------------------------ hostile or lost servers
+@pytest.fixture
+def silent_servers() -> Iterator[dict[str, int]]:
+    """A plain HTTP server and a TCP listener that never answers, on 127.0.0.1."""
+    import http.server
+    import threading
+
+    class Quiet(http.server.BaseHTTPRequestHandler):
+        def log_message(self, *args: Any) -> None:
+            pass
+
+    web = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+    thread = threading.Thread(target=web.serve_forever, daemon=True)
+    thread.start()
+    mute = socket.socket()
+    mute.bind(("127.0.0.1", 0))
+    mute.listen(16)
+    try:
+        yield {"http": web.server_address[1], "silent": mute.getsockname()[1]}
+    finally:
+        web.shutdown()
+        web.server_close()
+        mute.close()
+
+
+def test_scheduler_timeout_is_honoured(tmp_path: Path, profiles: Path,
+                                       silent_servers: dict[str, int]) -> None:
+    """A web server and a silent listener where the scheduler should be: one line within
+    --timeout (plus start-up), no trace in OUTDIR; in a separate process, so that a late
+    ``Client.__del__`` traceback at exit would show on its stderr."""
+    for kind, port in silent_servers.items():
+        cmd = [sys.executable, "-c", "from pitchroll.cli import main; main()", "batch",
+               str(profiles), *OPTIONS, "--out", str(tmp_path / "out"), "--scheduler",
+               f"tcp://127.0.0.1:{port}", "--timeout", "1.5"]
+        start = time.monotonic()
+        run = subprocess.run(cmd, capture_output=True, timeout=60, text=True)
+        elapsed = time.monotonic() - start
+        assert run.returncode == 2, (kind, run.stderr)
+        assert run.stderr.strip().splitlines() == [
+            f"pitchroll: error: --scheduler tcp://127.0.0.1:{port}: no scheduler answered "
+            "within 1.5 s"], kind
+        assert elapsed < 1.5 + 6.0, (kind, elapsed)  # interpreter and imports ~2-3 s here
+        assert not (tmp_path / "out").exists()
+
+
+def _start_cluster(scratch: Path, log: Any,
+                   workers: int = 2) -> tuple[str, list[subprocess.Popen[bytes]]]:
+    """`dask scheduler` and `dask worker` processes (2 x 1 thread) on 127.0.0.1."""
+    from distributed import Client
+
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [subprocess.Popen(
+        [sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1", "--port",
+         str(port), "--no-dashboard"], stdout=log, stderr=subprocess.STDOUT)]
+    if workers:
+        procs.append(_start_workers(address, scratch, log))
+    with Client(address, timeout=30, set_as_default=False) as client:
+        client.wait_for_workers(workers, timeout=60)
+    return address, procs
+
+
+def _start_workers(address: str, scratch: Path, log: Any) -> subprocess.Popen[bytes]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "dask", "worker", address, "--nworkers", "2", "--nthreads", "1",
+         "--no-dashboard", "--local-directory", str(scratch)],
+        stdout=log, stderr=subprocess.STDOUT)
+
+
+def _kill_tree(proc: subprocess.Popen[bytes]) -> None:
+    """SIGKILL a process this test started, and its children (the worker processes)."""
+    import psutil
+
+    with contextlib.suppress(psutil.NoSuchProcess):
+        children = psutil.Process(proc.pid).children(recursive=True)
+        for child in children:
+            with contextlib.suppress(psutil.NoSuchProcess):
+                child.kill()
+    with contextlib.suppress(ProcessLookupError):
+        proc.kill()
+    proc.wait(10)
+
+
+@pytest.fixture(scope="module")
+def many(profiles: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """400 profiles: hard links to the 40 good sections (each a path of its own)."""
+    root = tmp_path_factory.mktemp("many")
+    sources = sorted(profiles.glob("*/section_*.csv"))
+    for i in range(400):
+        os.link(sources[i % len(sources)], root / f"link_{i:04d}_{sources[i % 40].name}")
+    return root
+
+
+def check_many(out: Path, many: Path, serial: tuple[pd.DataFrame, set[str]]) -> None:
+    """Every link exactly once, with the numbers of its source section."""
+    table = pd.read_csv(out / "results.csv")
+    assert pd.read_csv(out / "errors.csv").empty
+    assert not table.duplicated(["profile", "contact"]).any()
+    assert set(table["profile"]) == {str(p.resolve()) for p in many.iterdir()}
+    ref = serial[0].assign(name=[Path(p).name for p in serial[0]["profile"]])
+    source = table["profile"].map(lambda p: Path(p).name.split("_", 2)[2])
+    merged = table.assign(name=source).merge(ref, on=["name", "contact"], suffixes=("", "_ref"))
+    assert len(merged) == len(table)
+    np.testing.assert_allclose(merged["dlc"], merged["dlc_ref"], rtol=1e-12, atol=0)
+
+
+def _batch_process(args: list[str], **kwargs: Any) -> subprocess.Popen[str]:
+    cmd = [sys.executable, "-c", "from pitchroll.cli import main; main()", "batch", *args]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            **kwargs)
+
+
+def _wait_for_parts(out: Path, n: int, proc: subprocess.Popen[str]) -> None:
+    deadline = time.monotonic() + 90
+    while len(list((out / "parts").glob("*.json"))) < n:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline
+        time.sleep(0.01)
+
+
+def test_workers_gone_then_scheduler_lost(
+    tmp_path: Path, many: Path, serial: tuple[pd.DataFrame, set[str]]
+) -> None:
+    """An external cluster whose workers all die: one line within the timeout (not a silent
+    wait); new workers, a rerun, the scheduler killed: one line, exit 2; a rerun on the
+    embedded cluster finishes. Every file once, nothing lost."""
+    out = tmp_path / "out"
+    log = open(tmp_path / "cluster.log", "ab")  # noqa: SIM115 - closed below
+    address, procs = _start_cluster(tmp_path, log)
+    args = [str(many), *OPTIONS, "--out", str(out), "--scheduler", address, "--timeout", "2",
+            "--files-per-task", "2", "--quiet"]
+    try:
+        proc = _batch_process(args)
+        _wait_for_parts(out, 3, proc)
+        _kill_tree(procs[1])  # every worker
+        killed = time.monotonic()
+        _, err = proc.communicate(timeout=60)
+        assert time.monotonic() - killed < 2 + 8  # the timeout, the scheduler's notice
+        assert proc.returncode == 2, err
+        assert err.strip().splitlines() == [
+            "pitchroll: error: the batch stopped: the cluster has had no workers for 2 s "
+            "(all gone); finished files are kept, start workers and rerun the same command "
+            "to resume"]
+        done = len(pd.read_csv(out / "results.csv")["profile"].unique())
+        assert 6 <= done < 400
+
+        procs.append(_start_workers(address, tmp_path, log))
+        from distributed import Client
+
+        with Client(address, timeout=30, set_as_default=False) as client:
+            client.wait_for_workers(2, timeout=60)
+        proc = _batch_process(args)
+        _wait_for_parts(out, len(list((out / "parts").glob("*.json"))) + 3, proc)
+        _kill_tree(procs[0])  # the scheduler
+        _, err = proc.communicate(timeout=60)
+        assert proc.returncode == 2, err
+        assert err.strip().splitlines() == [
+            "pitchroll: error: the batch stopped: lost the connection to the scheduler; "
+            "finished files are kept, rerun the same command to resume"]
+    finally:
+        for p in procs:
+            _kill_tree(p)
+        log.close()
+    rerun = subprocess.run(
+        [sys.executable, "-c", "from pitchroll.cli import main; main()", "batch", str(many),
+         *OPTIONS, "--out", str(out), "--workers", "2", "--files-per-task", "20"],
+        capture_output=True, text=True, timeout=120)
+    assert rerun.returncode == 0, rerun.stderr
+    assert "400 profiles with results, 0 with errors" in rerun.stderr
+    check_many(out, many, serial)
+
+
+def test_ctrl_c_on_the_embedded_cluster(
+    tmp_path: Path, many: Path, serial: tuple[pd.DataFrame, set[str]]
+) -> None:
+    """SIGINT to the whole process group, as a terminal's Ctrl-C: one line, exit 130, no
+    worker tracebacks; the rerun finishes the rest."""
+    out = tmp_path / "out"
+    args = [str(many), *OPTIONS, "--out", str(out), "--workers", "2", "--files-per-task", "2"]
+    proc = _batch_process(args, start_new_session=True)
+    try:
+        _wait_for_parts(out, 3, proc)
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("pitchroll: interrupted after "), err
+    assert lines[0].endswith("files; rerun the same command to resume")
+    rerun = subprocess.run(
+        [sys.executable, "-c", "from pitchroll.cli import main; main()", "batch", *args],
+        capture_output=True, text=True, timeout=120)
+    assert rerun.returncode == 0, rerun.stderr
+    check_many(out, many, serial)
+
+
+# --------------------------------------------------------------- the output folder
+def test_output_folder_inside_the_input_is_skipped(tmp_path: Path, profiles: Path) -> None:
+    roads = tmp_path / "d"
+    roads.mkdir()
+    for src in sorted(profiles.glob("*/section_*.csv"))[:3]:
+        (roads / src.name).write_bytes(src.read_bytes())
+    for _ in range(2):  # the rerun must not read d/out/results.csv and errors.csv
+        summary = batch.run_batch([roads], params(), roads / "out")
+        assert (summary.n_inputs, summary.n_results, summary.n_errors) == (3, 3, 0)
+    with pytest.raises(OptionError, match="only files inside --out"):
+        batch.run_batch([roads / "out"], params(), roads / "out")
+
+
+def test_small_batches_run_in_process(tmp_path: Path, profiles: Path,
+                                      serial: tuple[pd.DataFrame, set[str]]) -> None:
+    """All 42 files (fewer than IN_PROCESS_MAX_FILES): no cluster, the same numbers, said."""
+    assert N_GOOD + len(BAD) <= batch.IN_PROCESS_MAX_FILES
+    summary = batch.run_batch([profiles], params(), tmp_path / "out")
+    assert summary.where == "in-process"
+    check_complete(tmp_path / "out", profiles, serial)
+    result = CliRunner().invoke(main, ["batch", str(profiles), *OPTIONS, "--out",
+                                       str(tmp_path / "cli")])
+    assert result.exit_code == 0, result.output
+    assert "analysed in this process" in result.output
+
+
+def test_tampered_folder_refused_in_one_line(tmp_path: Path, profiles: Path) -> None:
+    out = tmp_path / "out"
+    roads = sorted(profiles.glob("*/section_*.csv"))[:2]
+    batch.run_batch(roads, params(), out)
+    part = sorted((out / "parts").glob("*.json"))[0]
+    good = part.read_text()
+    for text in ("[1, 2]", '{"files": "x", "results": [], "errors": []}',
+                 good.replace('"dlc":', '"dlc":"a","x":'), good[: len(good) // 2]):
+        part.write_text(text)
+        result = CliRunner().invoke(main, ["batch", *map(str, roads), *OPTIONS, "--out",
+                                           str(out)])
+        assert result.exit_code == 2, result.output
+        assert result.output.startswith(f"pitchroll: error: {part}: not a pitchroll batch part")
+        assert len(result.output.strip().splitlines()) == 1
+    part.write_text(good)
+    run_file = out / batch.RUN_FILE
+    for text in ("[]", '{"format": "pitchroll-batch", "parameters": [1]}',
+                 '{"format": "pitchroll-batch", "parameters": {"vehicle": {"a": [1]}}}'):
+        run_file.write_text(text)
+        with pytest.raises(OptionError, match="not a pitchroll batch record|other parameters"):
+            batch.run_batch(roads, params(), out)
+
+
+def test_lock_is_taken_before_the_parameters_are_checked(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Another client slips in between this one's first look and its lock: the check made
+    under the lock sees the other's run.json and refuses (check-then-act race closed)."""
+    out = tmp_path / "out"
+    mine = batch.BatchParameters(load_vehicle("seed-truck-axle"), "quarter", 60 / 3.6,
+                                 boundary="periodic")
+    real_lock = batch.OutputFolder._lock
+
+    def racing_lock(self: batch.OutputFolder) -> None:
+        if self.params is mine:
+            batch.OutputFolder(out, params()).close()  # the other client, with axle
+        real_lock(self)
+
+    monkeypatch.setattr(batch.OutputFolder, "_lock", racing_lock)
+    with pytest.raises(OptionError, match="model 'axle' there, 'quarter' now"):
+        batch.OutputFolder(out, mine)

@@ -128,6 +128,8 @@ class BatchParameters:
         Isolated one-sample spikes kept or replaced by interpolation.
     envelope_m : float, optional
         Tire-envelopment moving average applied before the analysis [m].
+    start_m, end_m : float, optional
+        Chainage window of every profile [m] (``--start/--end``).
     """
 
     vehicle: Vehicle
@@ -139,6 +141,8 @@ class BatchParameters:
     crg_offsets_m: tuple[float, float] | None = None
     spikes: str = "keep"
     envelope_m: float | None = None
+    start_m: float | None = None
+    end_m: float | None = None
 
     def __post_init__(self) -> None:
         from pitchroll.boundary import check_options
@@ -160,6 +164,8 @@ class BatchParameters:
             "crg_offsets_m": None if self.crg_offsets_m is None else list(self.crg_offsets_m),
             "spikes": self.spikes,
             "envelope_m": self.envelope_m,
+            "start_m": self.start_m,
+            "end_m": self.end_m,
         }
 
     def differences(self, recorded: dict[str, Any]) -> list[str]:
@@ -175,7 +181,7 @@ class BatchParameters:
             if mine[key] != recorded.get(key):
                 out.append(f"{key} {recorded.get(key)!r} there, {mine[key]!r} now")
         for key, default in (("units", None), ("crg_offsets_m", None), ("spikes", "keep"),
-                             ("envelope_m", None)):
+                             ("envelope_m", None), ("start_m", None), ("end_m", None)):
             if mine[key] != recorded.get(key, default):  # older run.json: the defaults
                 out.append(f"{key} {recorded.get(key, default)!r} there, {mine[key]!r} now")
         for key, unit, scale in (("speed_m_s", "km/h", 3.6), ("spacing_m", "m", 1.0)):
@@ -318,6 +324,7 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
         profile = read_conditioned(
             path, units=params.units, crg_offsets_m=params.crg_offsets_m,
             spikes=params.spikes, envelope_m=params.envelope_m,
+            start_m=params.start_m, end_m=params.end_m,
         )
     with warnings.catch_warnings():  # recorded in the row (lift-off, band) instead
         warnings.simplefilter("ignore")
@@ -1171,10 +1178,14 @@ def _run(
         return BatchError(f"the batch stopped: a task failed ({error_text(exc)}); "
                           "finished files are kept, rerun to resume")
 
-    def wait(future: Any) -> None:
-        while not future.done():
-            watchdog.check()
-            time.sleep(0.02)
+    def result(future: Any) -> Any:
+        """The task's outcome; a finished task's data can still be lost with its worker and
+        be recomputed, so the gathering is bounded too."""
+        while True:
+            try:
+                return future.result(timeout=0.5)
+            except TimeoutError:
+                watchdog.check()
 
     pending: dict[str, tuple[list[str], Any]] = {}
     suspects: list[str] = []
@@ -1193,7 +1204,7 @@ def _run(
             for future in batch:
                 group, _ = pending.pop(str(future.key))
                 try:
-                    outcome = future.result()
+                    outcome = result(future)
                 except KilledWorker:
                     if len(group) > 1:  # find the culprit: one task per file
                         for path in group:
@@ -1203,6 +1214,8 @@ def _run(
                         # culprit: judge it again later, alone on the cluster
                         suspects.append(group[0])
                     continue
+                except BatchError:
+                    raise
                 except Exception as exc:
                     raise failed(exc) from exc
                 finally:
@@ -1211,13 +1224,14 @@ def _run(
         for path in suspects:  # one at a time: a worker death now has a single suspect
             future = submit([path])
             try:
-                wait(future)
-                outcome = future.result()
+                outcome = result(future)
             except KilledWorker as exc:
                 outcome = {"files": [path], "results": [], "errors": [{
                     "profile": path,
                     "error": f"the worker analysing this file died repeatedly ({exc})",
                 }]}
+            except BatchError:
+                raise
             except Exception as exc:
                 raise failed(exc) from exc
             finally:

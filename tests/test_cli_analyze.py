@@ -77,9 +77,10 @@ def test_histories_and_time_domain(tmp_path: Path) -> None:
                           "--solver", "time-domain", "--histories", str(out_csv), "--json"])
     assert code == 0, err
     table = np.genfromtxt(out_csv, delimiter=",", names=True)
-    assert "force_1_N" in table.dtype.names and "rate_2_N_per_s" in table.dtype.names
+    # columns named by the glossary's contact labels (docs/nomenclature.md)
+    assert "force_left_N" in table.dtype.names and "rate_right_N_per_s" in table.dtype.names
     data = json.loads(out)
-    assert np.std(table["force_1_N"]) / data["static_load"][0] == pytest.approx(data["dlc"][0])
+    assert np.std(table["force_left_N"]) / data["static_load"][0] == pytest.approx(data["dlc"][0])
 
 
 def bad_files(tmp: Path) -> dict[str, tuple[Path, str]]:
@@ -217,9 +218,17 @@ def test_bad_options(tmp_path: Path, extra: list[str], needle: str) -> None:
 def test_model_needs(tmp_path: Path, michalsorel_path: Path) -> None:
     code, out, err = run(["analyze", str(michalsorel_path), "--model", "axle", "--speed", "80"])
     assert_clean_failure(code, out, err, "two tracks")
+    # no --spacing: the one default (5 m), shown in the output
     code, out, err = run(["analyze", str(michalsorel_path), "--model", "bicycle",
-                          "--speed", "80"])
-    assert_clean_failure(code, out, err, "spacing")
+                          "--speed", "80", "--spikes", "keep"])
+    assert code == 0 and "spacing 5 m" in out, (out, err)
+    # options that cannot matter are refused in one line
+    code, out, err = run(["analyze", str(michalsorel_path), "--model", "quarter",
+                          "--speed", "80", "--spacing", "4"])
+    assert_clean_failure(code, out, err, "--spacing does not apply to --model quarter")
+    code, out, err = run(["analyze", str(michalsorel_path), "--model", "quarter",
+                          "--speed", "80", "--beta", "0.1"])
+    assert_clean_failure(code, out, err, "--beta does not apply")
     code, out, err = run(["analyze", str(michalsorel_path), "--model", "bicycle",
                           "--speed", "80", "--spacing", "400"])
     assert_clean_failure(code, out, err, "half the profile")
@@ -315,7 +324,7 @@ def test_bad_lead_in_and_alpha(tmp_path: Path, extra: list[str], needle: str) ->
                               "--solver", solver, *extra])
         assert_clean_failure(code, out, err, needle)
     code, out, err = run(["sweep", str(road), "--model", "quarter", "--speed", "80",
-                          "--beta", "0.1,0.2", *extra])
+                          "--set", "sprung_mass=5000,6000", *extra])
     assert_clean_failure(code, out, err, needle)
 
 

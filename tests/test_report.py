@@ -14,7 +14,7 @@ from pitchroll.cli import main
 from pitchroll.data import bundled_profile, bundled_profiles
 from pitchroll.errors import OptionError, ProfileError
 from pitchroll.io import read_profile
-from pitchroll.report import MARKER, trim_constant_ends, write_report
+from pitchroll.report import MARKER, write_report
 from pitchroll.roughness import iri
 from pitchroll.spectral import analyze
 from pitchroll.vehicle import preset
@@ -79,7 +79,7 @@ def test_report_csvs_match_the_numbers(report):
     assert rough.iri_m_per_km[0] == pytest.approx(3.33, abs=0.05)  # SOURCE.md: ~3.31 m/km
     forces = pd.read_csv(out / "forces_michalsorel_profile_1.csv")
     res = analyze(profile, vehicle, "bicycle", SPEED, spacing_m=5.0)
-    np.testing.assert_allclose(forces.total_load_1_N, res.static_load_N[0] + res.force_N[0],
+    np.testing.assert_allclose(forces.load_front_N, res.static_load_N[0] + res.force_N[0],
                                rtol=1e-8)
     beta = pd.read_csv(out / "beta_michalsorel_profile_1.csv")
     html = (out / "index.html").read_text(encoding="utf-8")
@@ -87,11 +87,20 @@ def test_report_csvs_match_the_numbers(report):
     assert sorted(beta.beta.dropna().unique()) == FAST["betas"]
 
 
-def test_trim_constant_ends():
+def test_flat_ends_are_stated_not_trimmed():
+    """The course's flat 100 m lead-in and run-out are found, kept and stated, with the
+    --start/--end that leaves them out (the one rule of every command)."""
+    from pitchroll.conditioning import flat_ends_m
+
     course = read_profile(bundled_profile("detrended_rms_course_1in"))
-    trimmed = trim_constant_ends(course)
-    assert trimmed.x0_m == pytest.approx(99.95) and trimmed.length_m == pytest.approx(304.85)
-    assert trim_constant_ends(trimmed) is trimmed
+    head, tail = flat_ends_m(course)
+    assert head is not None and tail is not None
+    assert head == pytest.approx((0.0, 99.95)) and tail[1] == pytest.approx(course.distance_m[-1])
+    inner = course.slice(head[1], tail[0])
+    assert inner.length_m == pytest.approx(304.85)
+    assert flat_ends_m(inner) == (None, None)
+    flat = course.with_tracks(np.zeros_like(course.elevation_m), "flat")
+    assert flat_ends_m(flat) == (None, None)  # a flat road has no flat *ends*
 
 
 def test_failed_report_leaves_nothing(tmp_path):

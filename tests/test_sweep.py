@@ -63,7 +63,10 @@ def test_dataset_dims_and_units() -> None:
                    [80 / 3.6], {"alpha": [0.4, 0.5], "beta": [0.05, 0.1, 0.2]}).to_dataset()
     assert ds["dlc"].dims == ("profile", "speed", "alpha", "beta", "contact")
     assert ds["rdf_std"].attrs["units"] == "N/s" and ds["beta"].attrs["units"] == "-"
-    assert ds["speed"].attrs["units"] == "m/s"
+    # the speed coordinate in km/h as users give it, m/s beside it; contacts by label
+    assert ds["speed"].attrs["units"] == "km/h" and ds["speed_m_s"].attrs["units"] == "m/s"
+    assert ds["speed"].values == pytest.approx([80.0])
+    assert list(ds["contact"].values) == ["left", "right"]
     np.testing.assert_allclose(ds["dlc"].isel(profile=1), 2 * ds["dlc"].isel(profile=0),
                                rtol=1e-10)
 
@@ -137,6 +140,7 @@ def test_cli_exports(tmp_path: Path, suffix: str) -> None:
 
         table = pd.read_csv(out)
         assert {"rdf_std_N_per_s", "force_std_N", "static_load_N", "spacing_m"} <= set(table)
+        assert list(table["contact"][:2]) == ["front", "rear"]
         np.testing.assert_allclose(table["dlc"].to_numpy(),
                                    np.ravel([p["dlc"] for p in pts]), rtol=1e-9)
     else:
@@ -145,7 +149,8 @@ def test_cli_exports(tmp_path: Path, suffix: str) -> None:
         wb = openpyxl.load_workbook(out)
         assert {"dlc", "rdf_std", "force_std", "static_load", "vehicle"} <= set(wb.sheetnames)
         head = [c.value for c in wb["rdf_std"][1]]
-        assert "std dF/dt contact 1 [N/s]" in head and "speed [km/h]" in head
+        assert "std dF/dt front [N/s]" in head and "speed [km/h]" in head
+        assert "spacing [m]" in [c.value for c in wb["dlc"][1]]
         first = [c.value for c in wb["dlc"][2]]
         assert first[-2:] == pytest.approx(pts[0]["dlc"], rel=1e-12)
 

@@ -649,7 +649,9 @@ class DamageAssessment:
             "speed_m_s": self.result.speed_m_s,
             "speed_kmh": self.result.speed_m_s * 3.6,
             "spacing_m": self.result.spacing_m,
-            "beta": self.result.vehicle.beta,
+            # None where it cannot matter (the quarter car): docs/nomenclature.md
+            "beta": None if self.result.model == "quarter" else self.result.vehicle.beta,
+            "contacts": list(self.result.labels),
             "sprung_mass_kg": self.result.vehicle.sprung_mass,
             "exponent": f.exponent,
             "static_load_N": f.static_load_N.tolist(),
@@ -682,20 +684,29 @@ class DamageAssessment:
             f"model     {self.result.model}, speed {self.result.speed_m_s * 3.6:.1f} km/h"
             + (f", spacing {self.result.spacing_m:g} m" if self.result.spacing_m else ""),
             f"vehicle   {self.result.vehicle.name}: sprung mass "
-            f"{self.result.vehicle.sprung_mass:.1f} kg, beta {self.result.vehicle.beta:.4g}",
+            f"{self.result.vehicle.sprung_mass:.1f} kg"
+            + ("" if self.result.model == "quarter"
+               else f", beta {self.result.vehicle.beta:.4g}"),
             f"exponent  n = {f.exponent:g}",
             "",
             f"{'contact':>7}  {'static [N]':>10}  {'DLC [-]':>8}  {'D dyn [-]':>9}  "
             f"{'D Gauss [-]':>11}  {'lift-off':>8}  {'F95 [N]':>9}  {'max P [N]':>10}  "
             f"{'at [m]':>8}",
         ]
+        labels = self.result.labels
         for i in range(f.static_load_N.size):
             lines.append(
-                f"{i + 1:>7}  {f.static_load_N[i]:>10.1f}  {f.dlc[i]:>8.4f}  "
+                f"{labels[i]:>7}  {f.static_load_N[i]:>10.1f}  {f.dlc[i]:>8.4f}  "
                 f"{f.dynamic[i]:>9.4f}  {f.gaussian[i]:>11.4f}  "
                 f"{100 * f.lift_off_fraction[i]:>7.2f}%  {s.p95_dynamic_load_N[i]:>9.1f}  "
                 f"{s.max_load_N[i]:>10.1f}  {s.max_load_at_m[i]:>8.2f}"
             )
+        lines.append(
+            "D dyn: power-law damage E[max(0, 1 + F/P_s)^n] of the force history (Eq D1; "
+            "1 = static load); D Gauss: the same for a Gaussian load of this DLC (Eq D2); "
+            "lift-off: share of the window with total load <= 0; F95: 95th percentile of "
+            "the dynamic force F; max P: largest total load and its station"
+        )
         lines.append("")
         for p, name in enumerate(s.path_names):
             peaks = ", ".join(
@@ -824,7 +835,8 @@ class Scenario:
                 "damage_dynamic": self.legal.factors.dynamic.tolist(),
                 "esal_static": self.legal.esal.static,
                 "esal_dynamic": self.legal.esal.dynamic,
-                "beta": self.legal.result.vehicle.beta,
+                "beta": (None if self.legal.result.model == "quarter"
+                         else self.legal.result.vehicle.beta),
             },
             "esal_ratio_to_legal": self.esal_ratio,
         }

@@ -429,20 +429,23 @@ def write_histories_csv(result: Result, path: str | Path) -> None:
     """Force and rate histories per contact, columns with units (``force_1_N`` ...)."""
     if result.distance_m is None or result.force_N is None or result.rate_N_per_s is None:
         raise OptionError("the result holds no force histories (computed with histories=False)")
+    from pitchroll.names import contact_column
+
     cols = [result.distance_m, result.distance_m / result.speed_m_s - result.window_m[0] /
             result.speed_m_s]
     names = ["distance_m", "time_s"]
-    for i in range(result.n_contacts):
+    for i, label in enumerate(result.labels):  # glossary names: force_left_N, rate_left_N_per_s
         cols += [result.force_N[i], result.rate_N_per_s[i]]
-        names += [f"force_{i + 1}_N", f"rate_{i + 1}_N_per_s"]
+        names += [contact_column("force", label), contact_column("rate", label)]
     with atomic_path(path) as tmp:
         np.savetxt(tmp, np.column_stack(cols), delimiter=",", header=",".join(names),
                    comments="", fmt="%.9g")
 
 
 def sweep_table(result: Any) -> Any:
-    """The sweep as a long ``pandas.DataFrame``: one row per point and contact, units in
-    the column names."""
+    """The sweep as a long ``pandas.DataFrame``: one row per point and contact (named by its
+    label, :data:`pitchroll.result.CONTACT_LABELS`), units in the column names
+    (:mod:`pitchroll.names`)."""
     import itertools
 
     import pandas as pd
@@ -453,7 +456,8 @@ def sweep_table(result: Any) -> Any:
     rows = []
     axes = [range(len(result.profiles)), range(len(result.speeds_m_s))]
     axes += [range(len(v)) for v in result.swept.values()]
-    n_contacts = result.force_std_N.shape[-1]
+    labels = result.labels
+    n_contacts = len(labels)
     dlc = result.dlc
     for index in itertools.product(*axes):
         base: dict[str, Any] = {
@@ -467,7 +471,7 @@ def sweep_table(result: Any) -> Any:
             rows.append(
                 {
                     **base,
-                    "contact": c + 1,
+                    "contact": labels[c],
                     "dlc": dlc[full],
                     "rdf_std_N_per_s": result.rate_std_N_per_s[full],
                     "force_std_N": result.force_std_N[full],
@@ -479,9 +483,9 @@ def sweep_table(result: Any) -> Any:
 
 
 def _column(name: str, unit: str) -> str:
-    if unit in ("-", "") or name.endswith("_m"):
-        return name
-    return f"{name}_{unit.replace(' ', '_').replace('/', '_per_')}"
+    from pitchroll.names import column_name
+
+    return column_name(name, unit)
 
 
 def write_sweep(result: Any, path: str | Path) -> None:
@@ -508,21 +512,22 @@ def _write_sweep_xlsx(result: Any, path: Path) -> None:
     table = sweep_table(result)
     keys = [c for c in table.columns if c not in (
         "contact", "dlc", "rdf_std_N_per_s", "force_std_N", "static_load_N", "lead_in_m")]
-    sheets = {
-        "dlc": ("dlc", "DLC {c} [-]"),
-        "rdf_std": ("rdf_std_N_per_s", "std dF/dt {c} [N/s]"),
-        "force_std": ("force_std_N", "std F {c} [N]"),
-        "static_load": ("static_load_N", "static load {c} [N]"),
-    }
-    header = {"profile": "profile", "speed_kmh": "speed [km/h]"}
+    from pitchroll.names import QUANTITIES
+    from pitchroll.names import header as glossary_header
     from pitchroll.sweep import unit_of
 
+    sheets = {key: (QUANTITIES[key].column,
+                    f"{QUANTITIES[key].label} {{c}} [{QUANTITIES[key].unit}]")
+              for key in ("dlc", "rdf_std", "force_std", "static_load")}
+    header = {"profile": "profile", "speed_kmh": QUANTITIES["speed"].header}
     for n in result.swept:
-        header[_column(n, unit_of(n))] = f"{n} [{unit_of(n)}]"
+        header[_column(n, unit_of(n))] = glossary_header(n, unit_of(n))
+    order = list(result.labels)
     with pd.ExcelWriter(path, engine="openpyxl") as xl:
         for sheet, (column, label) in sheets.items():
             wide = table.pivot_table(index=keys, columns="contact", values=column, sort=False)
-            wide.columns = [label.format(c=f"contact {c}") for c in wide.columns]
+            wide = wide[[c for c in order if c in wide.columns]]
+            wide.columns = [label.format(c=c) for c in wide.columns]
             wide = wide.reset_index().rename(columns=header)
             wide.to_excel(xl, sheet_name=sheet, index=False)
         vehicle = result.vehicle.to_dict()

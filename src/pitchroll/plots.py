@@ -161,11 +161,16 @@ VARIABLE_LABELS = {
     "dlc": "dynamic load coefficient DLC [-]",
     "rdf_std": "std of the rate of dynamic force dF/dt [N/s]",
 }
-_CONTACT_NAMES = {
-    "axle": ("left wheel path", "right wheel path"),
-    "bicycle": ("front", "rear"),
-    "quarter": ("quarter car",),
-}
+def _contact_names(result: Any) -> tuple[str, ...]:
+    """The glossary's contact labels (:data:`pitchroll.result.CONTACT_LABELS`)."""
+    labels = getattr(result, "labels", None)
+    if labels:
+        return tuple(labels)
+    from pitchroll.result import CONTACT_LABELS
+
+    return CONTACT_LABELS.get(result.model, ("contact 1", "contact 2"))
+
+
 _CONTACT_STYLES = ("-", "--")
 
 
@@ -208,15 +213,16 @@ def _x_axis(result: Any, x: str | None) -> tuple[str, int, NDArray[np.float64]]:
 
     names = list(result.swept)
     if x is None:
-        # the parameter with the most values (a two-value --beta next to a 40-value spacing
-        # sweep is a family of curves, not the axis); the first of equals
-        varied = [n for n in names if len(result.swept[n]) > 1]
+        # the parameter with the most values, the speed competing like any other (a
+        # two-value --beta next to a 40-value spacing sweep is a family of curves, not the
+        # axis); the first of equals, the speed last
+        counts = {n: len(result.swept[n]) for n in names}
+        counts["speed"] = len(result.speeds_m_s)
+        varied = [n for n in [*names, "speed"] if counts[n] > 1]
         if varied:
-            x = max(varied, key=lambda n: len(result.swept[n]))
+            x = max(varied, key=lambda n: counts[n])
         elif names:
             x = names[0]
-        elif len(result.speeds_m_s) > 1:
-            x = "speed"
         else:
             raise OptionError(
                 "nothing was swept: give several values of beta, alpha, spacing, a vehicle "
@@ -316,7 +322,7 @@ def plot_sweep(
     for c in chosen:
         if not 1 <= c <= n_contacts:
             raise OptionError(f"contact {c} does not exist; the model has {n_contacts}")
-    contact_names = _CONTACT_NAMES.get(result.model, ("contact 1", "contact 2"))
+    contact_names = _contact_names(result)
     # every array axis except the plotted one and the contact
     other_axes = [a for a in range(values.ndim - 1) if a != x_axis]
     dim_names = ["profile", "speed", *result.swept]
@@ -343,8 +349,11 @@ def plot_sweep(
             index: list[Any] = [where.get(a, slice(None)) for a in range(values.ndim - 1)]
             index.append(c - 1)
             y = values[tuple(index)]
-            # colour tells the profile/parameter combination, line style the contact
-            label = ", ".join(parts) if parts else contact_names[c - 1]
+            # colour tells the road/parameter combination (named by the road when nothing
+            # else varies), line style the contact (named in the style key)
+            if not parts:
+                parts = [str(names[where.get(0, 0)])]
+            label = ", ".join(parts)
             (line,) = ax.plot(
                 x_values, y, color=line_color, ls=_CONTACT_STYLES[(c - 1) % 2], lw=1.5,
                 marker="o" if x_values.size < 12 else None, ms=4,
@@ -352,8 +361,7 @@ def plot_sweep(
             )
             line.set_gid("sweep:" + ",".join(":" if isinstance(i, slice) else str(i)
                                              for i in index))
-    style_key = len(chosen) > 1 or (quarter is not None and bool(varying))
-    if style_key:
+    if len(chosen) > 1 or quarter is not None:
         for c in chosen:
             (key_line,) = ax.plot([], [], color="k", ls=_CONTACT_STYLES[(c - 1) % 2], lw=1.5,
                                   label=contact_names[c - 1])
@@ -467,39 +475,36 @@ def quarter_reference(result: Any, roads: Sequence[Any]) -> Any:
                      boundary=result.boundary)
 
 
-def save_sweep_figure(
+def sweep_figure(
     result: Any,
-    path: str | Any,
     roads: Sequence[Any] | None = None,
     *,
     x: str | None = None,
     labels: Sequence[str] | None = None,
     title: str | None = None,
     logx: bool = False,
-    dpi: int = 150,
 ) -> Any:
-    """Write a two-panel figure: DLC and std(dF/dt) against the first swept parameter.
+    """A two-panel figure in memory: DLC and std(dF/dt) against the swept parameter with
+    the most values (the speed competing like any other).
 
     For the axle and bicycle models the quarter-car reference is computed on `roads`
-    (:func:`quarter_reference`) and drawn as the paper's horizontal line (Figs 4-5).
-    The file is written atomically (:func:`pitchroll.export.atomic_path`).
+    (:func:`quarter_reference`) and drawn as the paper's horizontal line (Figs 4-5) where
+    it can be: when the quarter car would itself vary with a parameter that is not on the
+    axis (an alpha or vehicle-field family), the reference is left out and the title says
+    so, the rest is drawn.
 
     Parameters
     ----------
     result : SweepResult
-    path : str or Path
-        Output image; the format follows the suffix (``.png``, ``.pdf``, ``.svg``).
     roads : sequence of RoadProfile, optional
         The profiles of the sweep, for the quarter-car reference (none drawn without).
     x : str, optional
-        Parameter along the horizontal axis (default the first swept one).
+        Parameter along the horizontal axis (default: the one with the most values).
     labels : sequence of str, optional
         Legend names of the profiles.
     title : str, optional
     logx : bool
         Logarithmic horizontal axis.
-    dpi : int
-        Resolution of raster formats [dots per inch].
 
     Returns
     -------
@@ -508,18 +513,24 @@ def save_sweep_figure(
     Raises
     ------
     OptionError
-        Nothing was swept, or the output folder does not exist.
+        Nothing was swept.
     """
-    from pathlib import Path
-
     from matplotlib.figure import Figure
-
-    from pitchroll.export import atomic_path
 
     x_name, _, _ = _x_axis(result, x)  # refuse an empty sweep before any work
     quarter = None
+    note = ""
     if roads is not None and result.model != "quarter":
-        quarter = quarter_reference(result, roads)
+        varies = [n for n in result.swept if n not in ("beta", "spacing_m")
+                  and not n.endswith("_2") and n != x_name]
+        if varies:
+            note = f"; quarter-car reference not drawn (it varies with {', '.join(varies)})"
+        else:
+            import warnings
+
+            with warnings.catch_warnings():  # the sweep itself said what there is to say
+                warnings.simplefilter("ignore")
+                quarter = quarter_reference(result, roads)
     fig = Figure(figsize=(12.0, 4.8), layout="constrained")
     axes = fig.subplots(1, 2)
     for ax, variable in zip(axes, ("dlc", "rdf_std"), strict=True):
@@ -532,10 +543,37 @@ def save_sweep_figure(
     else:
         axes[0].legend(fontsize="small", framealpha=0.9)
     fig.suptitle(title if title is not None else
-                 f"{result.model} model, {_speeds_text(result)}, boundary {result.boundary}")
+                 f"{result.model} model, {_speeds_text(result)}, boundary {result.boundary}"
+                 f"{note}")
+    return fig
+
+
+def save_figure(fig: Any, path: str | Any, dpi: int = 150) -> None:
+    """Write `fig` atomically (:func:`pitchroll.export.atomic_path`), the format from the
+    suffix (``.png``, ``.pdf``, ``.svg``) [dpi: dots per inch of raster formats]."""
+    from pathlib import Path
+
+    from pitchroll.export import atomic_path
+
     target = Path(path)
     with atomic_path(target) as tmp:
         fig.savefig(tmp, dpi=dpi, format=target.suffix.lstrip(".").lower() or "png")
+
+
+def save_sweep_figure(
+    result: Any,
+    path: str | Any,
+    roads: Sequence[Any] | None = None,
+    *,
+    x: str | None = None,
+    labels: Sequence[str] | None = None,
+    title: str | None = None,
+    logx: bool = False,
+    dpi: int = 150,
+) -> Any:
+    """:func:`sweep_figure` written to `path` (:func:`save_figure`); returns the figure."""
+    fig = sweep_figure(result, roads, x=x, labels=labels, title=title, logx=logx)
+    save_figure(fig, path, dpi=dpi)
     return fig
 
 
@@ -576,7 +614,7 @@ def plot_force_history(
             raise OptionError(f"contact {c} does not exist; the model has {n}")
     if ax is None:
         _, ax = plt.subplots(figsize=(9.0, 4.2), layout="constrained")
-    names = _CONTACT_NAMES.get(result.model, ("contact 1", "contact 2"))
+    names = _contact_names(result)
     colors = ("tab:blue", "tab:orange")
     for c in chosen:
         i = c - 1

@@ -57,8 +57,6 @@ DEFAULT_BETAS = tuple(float(b) for b in np.unique(np.round(np.concatenate(
     [np.linspace(0.0025, 0.03, 12), np.linspace(0.035, 0.25, 16)]), 6)))
 #: Default spacings of the bicycle sweeps [m] (seed paper Figs 4-5: 0.5-10 m).
 DEFAULT_SPACINGS_M = tuple(float(s) for s in np.arange(0.5, 10.0 + 1e-9, 0.25))
-#: Shortest constant run at either end removed by ``trim_flat`` [m].
-FLAT_RUN_M = 1.0
 
 
 @dataclass
@@ -92,13 +90,16 @@ def write_report(
     spacing_m: float = DEFAULT_SPACING_M,
     betas: Sequence[float] = DEFAULT_BETAS,
     spacings_m: Sequence[float] = DEFAULT_SPACINGS_M,
-    boundary: ReportBoundary = "auto",
-    trim_flat: bool = True,
+    boundary: ReportBoundary = "closed",
     title: str | None = None,
     units: str | None = None,
     spikes: Literal["warn", "remove", "keep"] = "warn",
     crg_offsets_m: tuple[float, float] | None = None,
     envelope_m: float | None = None,
+    start_m: float | None = None,
+    end_m: float | None = None,
+    progress: bool = False,
+    notes_out: list[str] | None = None,
 ) -> Path:
     """Write the HTML report (and its CSVs) of `profile_paths` into `out_dir`, atomically.
 
@@ -119,19 +120,26 @@ def write_report(
     spacings_m : sequence of float
         Spacings of the bicycle sweep [m]; those not below half a road's length are
         left out for that road.
-    boundary : {"auto", "closed", "lead-in", "periodic"}
-        ``"auto"``: the package default (:data:`pitchroll.boundary.DEFAULT_BOUNDARY`,
-        ``closed``), which suits roads of any length.
+    boundary : {"closed", "lead-in", "periodic"}
+        The boundary rule of every model (:mod:`pitchroll.boundary`); ``"auto"``, accepted
+        for older callers, is the default ``closed``. The report states the rule it used.
     crg_offsets_m : (float, float), optional
         Wheel-track positions on OpenCRG surfaces [m] (default +0.9, -0.9).
     envelope_m : float, optional
         Tire-envelopment moving average applied to every profile [m].
     spikes : {"warn", "remove", "keep"}
         Isolated one-sample spikes (:data:`pitchroll.profile.GLITCH_DETECTOR`): noted in
-        the report and kept, replaced by interpolation (noted), or kept silently.
-    trim_flat : bool
-        Remove exactly constant runs (>= 1 m) at the start and end of a profile, such
-        as the flat lead-in of a test-course file, before anything is computed.
+        the report and kept (the default of every command), replaced by interpolation
+        (noted), or kept unchecked.
+    start_m, end_m : float, optional
+        Chainage window of every profile [m] (``--start/--end``). Profiles are read by
+        :func:`pitchroll.io.read_conditioned`, as by every command: flat constant ends are
+        kept and stated, never trimmed behind the user's back.
+    progress : bool
+        Show a progress bar on stderr (tqdm).
+    notes_out : list, optional
+        Receives the warnings raised while reading and computing (they are not raised
+        again: the report lists them in its notes, under Conditioning).
     title : str, optional
     units : str, optional
         Elevation units of text profiles (see :func:`pitchroll.io.read_profile`).
@@ -169,24 +177,63 @@ def write_report(
     if not spacings or any(not (math.isfinite(s) and s > 0) for s in spacings):
         raise OptionError("spacings must be finite numbers > 0 m")
     car = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
+    if boundary == "auto":
+        boundary = bnd.DEFAULT_BOUNDARY  # type: ignore[assignment]
 
     roads: list[RoadReport] = []
     names: set[str] = set()
-    for path in profile_paths:
-        profile = read_conditioned(path, units=units, crg_offsets_m=crg_offsets_m,
-                                   envelope_m=envelope_m)
-        name = _unique(_slug(Path(str(path)).stem), names)
-        roads.append(_analyze_road(name, profile, car, float(speed_m_s), spacing_m, betas,
-                                   spacings, boundary, trim_flat, spikes))
-
-    tmp = make_temporary_folder(target)
+    bar = _progress(progress, len(profile_paths) + 1)
+    told_all: list[str] = []
     try:
-        _write_all(tmp, roads, car, float(speed_m_s), spacing_m, betas, boundary, title)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+        for path in profile_paths:
+            bar.set_postfix_str(Path(str(path)).name, refresh=False)
+            with warnings.catch_warnings(record=True) as said:  # into the report's notes
+                warnings.simplefilter("always")
+                profile = read_conditioned(path, units=units, crg_offsets_m=crg_offsets_m,
+                                           spikes=spikes, envelope_m=envelope_m,
+                                           start_m=start_m, end_m=end_m)
+                name = _unique(_slug(Path(str(path)).stem), names)
+                road = _analyze_road(name, profile, car, float(speed_m_s), spacing_m, betas,
+                                     spacings, boundary)
+            told = list(dict.fromkeys(str(w.message) for w in said))
+            road.notes[:0] = [t for t in told if t not in road.notes]
+            told_all.extend(told)
+            roads.append(road)
+            bar.update(1)
+        bar.set_postfix_str("figures", refresh=False)
+        tmp = make_temporary_folder(target)
+        try:
+            _write_all(tmp, roads, car, float(speed_m_s), spacing_m, betas, boundary, title)
+            bar.update(1)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+    finally:
+        bar.close()
     publish_folder(tmp, target, kind="report")
+    if notes_out is not None:
+        notes_out.extend(told_all)
     return target / "index.html"
+
+
+class _NoBar:
+    def update(self, n: int) -> None:
+        pass
+
+    def set_postfix_str(self, text: str, refresh: bool = True) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def _progress(show: bool, total: int) -> Any:
+    """A tqdm bar on stderr (roads, then the figures), or a silent stand-in."""
+    if not show:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="step", desc="report", leave=False)
 
 
 # ------------------------------------------------------------------------ computing
@@ -213,35 +260,6 @@ def _unique(name: str, seen: set[str]) -> str:
     return out
 
 
-def trim_constant_ends(profile: RoadProfile, min_run_m: float = FLAT_RUN_M) -> RoadProfile:
-    """Remove exactly constant runs of at least `min_run_m` [m] at both ends.
-
-    The last sample of a leading run (and the first of a trailing run) is kept, so the
-    road still starts from the flat level. Profiles without such runs are returned
-    unchanged.
-    """
-    z = profile.elevation_m
-    varies = np.any(z != z[:, :1], axis=0)
-    first = int(np.argmax(varies)) if varies.any() else 0
-    varies_end = np.any(z != z[:, -1:], axis=0)
-    last = int(z.shape[1] - 1 - np.argmax(varies_end[::-1])) if varies_end.any() else z.shape[1]
-    min_run = int(math.ceil(min_run_m / profile.dx_m))
-    lo = first - 1 if first >= min_run else 0
-    hi = last + 1 if (z.shape[1] - 1 - last) >= min_run else z.shape[1] - 1
-    if lo == 0 and hi == z.shape[1] - 1:
-        return profile
-    x = profile.distance_m
-    return profile.slice(float(x[lo]), float(x[hi]))
-
-
-def _choose_boundary(
-    profile: RoadProfile, vehicle: Vehicle, speed: float, spacing: float, boundary: str
-) -> tuple[str, str | None]:
-    if boundary != "auto":
-        return boundary, None
-    return bnd.DEFAULT_BOUNDARY, None
-
-
 def _analyze_road(
     name: str,
     profile: RoadProfile,
@@ -251,34 +269,13 @@ def _analyze_road(
     betas: tuple[float, ...],
     spacings: tuple[float, ...],
     boundary: str,
-    trim_flat: bool,
-    spikes: str = "warn",
 ) -> RoadReport:
     from pitchroll import roughness
-    from pitchroll.profile import GLITCH_DETECTOR
     from pitchroll.spectral import analyze
     from pitchroll.sweep import run_sweep
 
-    source = profile.source
-    if trim_flat:
-        profile = trim_constant_ends(profile)
-    spike_note = None
-    if spikes == "remove":
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # said in the report's notes instead
-            profile = profile.remove_spikes(**GLITCH_DETECTOR)  # type: ignore[arg-type]
-        if not profile.history[-1].startswith("spike check found none"):
-            spike_note = profile.history[-1]
-    elif spikes == "warn":
-        found = profile.spike_report(**GLITCH_DETECTOR)
-        if found is not None:
-            spike_note = f"{found}: kept (remove them with --spikes remove)"
-    chosen, why = _choose_boundary(profile, vehicle, speed, spacing, boundary)
-    road = RoadReport(name=name, source=source, profile=profile, boundary=chosen)
-    if spike_note:
-        road.notes.append(spike_note)
-    if why:
-        road.notes.append(why)
+    chosen = boundary
+    road = RoadReport(name=name, source=profile.source, profile=profile, boundary=chosen)
     if profile.n_tracks == 2 and np.array_equal(profile.elevation_m[0], profile.elevation_m[1]):
         road.notes.append("the two tracks are identical: no roll input, so the axle model "
                           "gives each wheel the quarter-car force")
@@ -432,8 +429,8 @@ def _write_all(
             csv = f"beta_{r.name}.csv"
             pd.concat(tables).to_csv(folder / csv, index=False, float_format="%.10g")
             figures.append((f"{r.name}: rotation parameter beta",
-                            "Solid: contact 1 (left wheel path / front), dashed: contact 2 "
-                            "(right / rear), dotted: the quarter car on track 1.",
+                            "Solid: left (axle) / front (bicycle), dashed: right / rear, "
+                            "dotted: the quarter car (wheel) on track 1.",
                             _png(fig, folder / f"beta_{r.name}.png"), csv))
         # bicycle against the spacing l (seed paper Figs 4-5)
         if r.spacing_sweep is not None:
@@ -490,12 +487,14 @@ def _iso_lines(ax: Any) -> None:
 def _forces_frame(res: Result) -> Any:
     import pandas as pd
 
+    from pitchroll.names import contact_column
+
     assert res.distance_m is not None and res.force_N is not None
-    data: dict[str, Any] = {"station_contact_1_m": res.distance_m}
-    for i in range(res.n_contacts):
-        data[f"force_{i + 1}_N"] = res.force_N[i]
-        data[f"total_load_{i + 1}_N"] = res.static_load_N[i] + res.force_N[i]
-        data[f"static_load_{i + 1}_N"] = res.static_load_N[i]
+    data: dict[str, Any] = {"distance_m": res.distance_m}  # station of contact 1
+    for i, label in enumerate(res.labels):  # glossary names: force_left_N, load_left_N ...
+        data[contact_column("force", label)] = res.force_N[i]
+        data[contact_column("load", label)] = res.static_load_N[i] + res.force_N[i]
+        data[contact_column("static_load", label)] = res.static_load_N[i]
     return pd.DataFrame(data)
 
 
@@ -522,19 +521,18 @@ def _roughness_frame(roads: list[RoadReport]) -> Any:
 def _statistics_frame(roads: list[RoadReport]) -> Any:
     import pandas as pd
 
-    names = {"axle": ("left", "right"), "bicycle": ("front", "rear"), "quarter": ("track 1",)}
     rows = []
     for r in roads:
         for model, res in r.results.items():
-            for i in range(res.n_contacts):
+            for i, label in enumerate(res.labels):
                 rows.append({
                     "road": r.name,
                     "model": model,
                     "boundary": res.boundary,
                     "spacing_m": res.spacing_m if res.spacing_m is not None else np.nan,
-                    "beta": res.vehicle.beta,
+                    "beta": res.vehicle.beta if model != "quarter" else np.nan,
                     "contact": i + 1,
-                    "contact_name": names[model][i],
+                    "contact_name": label,
                     "static_load_N": float(res.static_load_N[i]),
                     "force_std_N": float(res.force_std_N[i]),
                     "dlc": float(res.dlc[i]),
@@ -599,6 +597,8 @@ def _html(
 ) -> str:
     from importlib.metadata import PackageNotFoundError, version
 
+    from pitchroll.names import header
+
     try:
         software = f"pitchroll {version('pitchroll')}"
     except PackageNotFoundError:  # pragma: no cover - running from a source tree
@@ -633,8 +633,9 @@ def _html(
              _num(row.static_load_N, ".1f"), _num(row.force_std_N, ".1f"),
              _num(row.dlc, ".4f"), _num(row.rdf_std_N_per_s, ".4g")]
             for row in stats_table.itertuples()]
-    parts.append(_table(["road", "model", "contact", "boundary", "static load [N]",
-                         "std F [N]", "DLC [-]", "std dF/dt [N/s]"], rows, 4, "statistics"))
+    parts.append(_table(["road", "model", "contact", "boundary",
+                         *(header(k) for k in ("static_load", "force_std", "dlc", "rdf_std"))],
+                        rows, 4, "statistics"))
 
     parts.append("<h2>Parameters</h2>")
     units = {"sprung_mass": "kg", "unsprung_mass": "kg", "suspension_stiffness": "N/m",
@@ -646,7 +647,8 @@ def _html(
         text = ", ".join(f"{v:.6g}" for v in value) if isinstance(value, tuple) \
             else f"{value:.6g}"
         rows.append([_e(key), _e(text), _e(unit)])
-    rows += [["speed", f"{speed:.6g}", "m/s"], ["spacing l (bicycle)", f"{spacing:g}", "m"],
+    rows += [["speed", f"{speed * 3.6:.6g} ({speed:.6g} m/s)", "km/h"],
+             ["spacing l (bicycle)", f"{spacing:g}", "m"],
              ["beta values of the sweeps", _e(", ".join(f"{b:g}" for b in betas)), "-"],
              ["boundary rule", _e(boundary), ""]]
     parts.append(_table(["parameter", "value", "unit"], rows, 2, "parameters"))
@@ -668,4 +670,4 @@ def _html(
     return "\n".join(parts)
 
 
-__all__ = ["MARKER", "trim_constant_ends", "write_report"]
+__all__ = ["MARKER", "write_report"]

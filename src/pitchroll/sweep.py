@@ -128,39 +128,55 @@ class SweepResult:
         return self.force_std_N / self.static_load_N
 
     @property
+    def labels(self) -> tuple[str, ...]:
+        """One label per contact (:data:`pitchroll.result.CONTACT_LABELS`)."""
+        from pitchroll.result import CONTACT_LABELS
+
+        n = self.force_std_N.shape[-1]
+        default = CONTACT_LABELS.get(self.model, ())
+        return default if len(default) == n else tuple(f"contact {i + 1}" for i in range(n))
+
+    @property
+    def rdf_std_N_per_s(self) -> NDArray[np.float64]:
+        """std of dF/dt [N/s] under the glossary's name (``rate_std_N_per_s``)."""
+        return self.rate_std_N_per_s
+
+    @property
     def dims(self) -> tuple[str, ...]:
         """Dimension names of the arrays."""
         return ("profile", "speed", *self.swept, "contact")
 
     def to_dataset(self) -> Any:
-        """The sweep as an ``xarray.Dataset`` with units in the attributes."""
+        """The sweep as an ``xarray.Dataset``, names and units from the glossary
+        (:mod:`pitchroll.names`): the ``speed`` coordinate in km/h as the CLI takes it,
+        ``speed_m_s`` beside it, ``contact`` holding the contact labels."""
         import xarray as xr
+
+        from pitchroll.names import QUANTITIES
+
+        def attrs(key: str) -> dict[str, str]:
+            q = QUANTITIES[key]
+            return {"units": q.unit, "long_name": q.long_name}
 
         dims = list(self.dims)
         coords: dict[str, Any] = {
             "profile": list(self.profiles),
-            "speed": ("speed", list(self.speeds_m_s), {"units": "m/s"}),
-            "speed_kmh": ("speed", [s * 3.6 for s in self.speeds_m_s], {"units": "km/h"}),
-            "contact": np.arange(1, self.force_std_N.shape[-1] + 1),
+            "speed": ("speed", [s * 3.6 for s in self.speeds_m_s], attrs("speed")),
+            "speed_m_s": ("speed", list(self.speeds_m_s), attrs("speed_m_s")),
+            "contact": ("contact", list(self.labels), {"long_name": "contact label"}),
         }
         for name, values in self.swept.items():
             coords[name] = (name, list(values), {"units": unit_of(name)})
         return xr.Dataset(
             {
-                "dlc": (dims, self.dlc, {"units": "-", "long_name": "dynamic load coefficient"}),
-                "rdf_std": (dims, self.rate_std_N_per_s,
-                            {"units": "N/s", "long_name": "std of the rate of dynamic force"}),
-                "force_std": (dims, self.force_std_N,
-                              {"units": "N", "long_name": "std of the dynamic force"}),
-                "static_load": (dims, self.static_load_N,
-                                {"units": "N", "long_name": "static load (lever rule)"}),
-                "lead_in": (dims[:-1], self.lead_in_m,
-                            {"units": "m", "long_name": "lead-in excluded from statistics"}),
+                "dlc": (dims, self.dlc, attrs("dlc")),
+                "rdf_std": (dims, self.rate_std_N_per_s, attrs("rdf_std")),
+                "force_std": (dims, self.force_std_N, attrs("force_std")),
+                "static_load": (dims, self.static_load_N, attrs("static_load")),
+                "lead_in": (dims[:-1], self.lead_in_m, attrs("lead_in")),
                 **({} if self.lift_off_fraction is None else {
-                    "lift_off_fraction": (dims, self.lift_off_fraction, {
-                        "units": "-",
-                        "long_name": "share of the window with linear total tire force <= 0",
-                    })}),
+                    "lift_off_fraction": (dims, self.lift_off_fraction,
+                                          attrs("lift_off_fraction"))}),
             },
             coords=coords,
             attrs={
@@ -169,7 +185,8 @@ class SweepResult:
                 "vehicle": self.vehicle.to_toml(),
                 "swept": ",".join(self.swept),
                 "footprint_m": list(self.footprint_m),
-                "solver": self.solver,
+                "contacts": ",".join(self.labels),
+                "nomenclature": "docs/nomenclature.md",
                 "software": "pitchroll",
             },
         )

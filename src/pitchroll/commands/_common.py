@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+import re
 import sys
 import warnings
 from collections.abc import Callable
@@ -12,7 +13,8 @@ from typing import Any, TypeVar
 
 import click
 
-from pitchroll.errors import PitchrollError
+from pitchroll.conditioning import DEFAULT_SPIKES
+from pitchroll.errors import OptionError, PitchrollError
 from pitchroll.profile import GLITCH_DETECTOR
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -34,7 +36,13 @@ def _show_warning(
     file: Any = None,
     line: str | None = None,
 ) -> None:
+    if issubclass(category, RuntimeWarning) and _NUMPY_FLOATING.match(str(message)):
+        return  # numpy's raw floating-point notices: the finite checks of results speak
     click.echo(f"pitchroll: warning: {message}", err=True)
+
+
+#: numpy's floating-point RuntimeWarnings ("invalid value encountered in subtract" ...).
+_NUMPY_FLOATING = re.compile(r"(invalid value|divide by zero|overflow|underflow) encountered")
 
 
 def handle_errors(func: F) -> F:
@@ -81,21 +89,96 @@ def emit_json(obj: Any) -> None:
     click.echo(json.dumps(obj, indent=None, allow_nan=False))
 
 
+#: The one default contact spacing l of the bicycle (pitch) model [m], in every command
+#: (``analyze``, ``report``, ``sweep``, ``damage``, ``batch``); equal to
+#: :data:`pitchroll.report.DEFAULT_SPACING_M` (tests/test_consistency.py).
+DEFAULT_SPACING_M = 5.0
+#: The one default boundary rule (:data:`pitchroll.boundary.DEFAULT_BOUNDARY`).
+DEFAULT_BOUNDARY = "closed"
+BOUNDARY_CHOICE = click.Choice(["closed", "lead-in", "periodic"])
+_BOUNDARY_HELP = (
+    "closed: remove the grade, close the profile into a smooth loop, steady state; "
+    "lead-in: remove the grade, start from equilibrium, discard the start-up; periodic: "
+    "the paper's (the profile as one period, nothing removed)."
+)
+_SPACING_HELP = (
+    f"Contact spacing l of the bicycle (pitch) model [m] [default: {DEFAULT_SPACING_M:g}]; "
+    "refused for the other models, where it cannot change the answer."
+)
+
+
+def boundary_option(func: F) -> F:
+    """``--boundary`` (closed, lead-in, periodic; default closed), the same in every command."""
+    return click.option("--boundary", type=BOUNDARY_CHOICE, default=DEFAULT_BOUNDARY,
+                        show_default=True, help=_BOUNDARY_HELP)(func)
+
+
+def spacing_option(func: F) -> F:
+    """``--spacing M`` [m]: the bicycle model's contact spacing (see :func:`resolve_spacing`)."""
+    return click.option("--spacing", type=float, default=None, metavar="M",
+                        help=_SPACING_HELP)(func)
+
+
+def quiet_option(func: F) -> F:
+    """``-q/--quiet``: no progress bar (none is shown either when stderr is not a terminal)."""
+    return click.option("--quiet", "-q", is_flag=True,
+                        help="No progress bar or progress summary (no bar either when stderr "
+                        "is not a terminal).")(func)
+
+
+def show_progress(quiet: bool) -> bool:
+    """Whether to draw a progress bar: not with ``-q`` and only on a terminal (stderr)."""
+    return not quiet and sys.stderr.isatty()
+
+
+#: Options that cannot change the answer of a model: given explicitly, they are refused
+#: (exit 2) with this reason, the same way in every command.
+INAPPLICABLE: dict[str, dict[str, str]] = {
+    "quarter": {
+        "--beta": "the quarter car has one contact and no rotation, so beta cannot matter",
+        "--distribution": "the payload distribution only sets beta, which the quarter car "
+                          "does not have",
+        "--spacing": "the spacing l is the bicycle model's only",
+    },
+    "axle": {"--spacing": "the spacing l is the bicycle model's only (the axle's track "
+                          "width does not enter the roll model)"},
+}
+
+
+def refuse_inapplicable(model: str, **given: Any) -> None:
+    """Refuse options given for a model they cannot affect (one line, exit 2).
+
+    Parameters
+    ----------
+    model : str
+    **given
+        Option names without dashes (``beta``, ``spacing``, ``distribution``) and the
+        value given; None means not given.
+    """
+    reasons = INAPPLICABLE.get(model, {})
+    for name, value in given.items():
+        option = "--" + name.replace("_", "-")
+        if value is not None and option in reasons:
+            raise OptionError(f"{option} does not apply to --model {model}: {reasons[option]}")
+
+
+def resolve_spacing(model: str, spacing_m: float | None) -> float | None:
+    """The spacing l [m] the bicycle model uses (``--spacing`` or
+    :data:`DEFAULT_SPACING_M`); None for the other models, which refuse ``--spacing``."""
+    refuse_inapplicable(model, spacing=spacing_m)
+    if model != "bicycle":
+        return None
+    value = DEFAULT_SPACING_M if spacing_m is None else float(spacing_m)
+    if not (math.isfinite(value) and value > 0):
+        raise OptionError(f"--spacing must be a number of m > 0, got {spacing_m!r}")
+    return value
+
+
 def model_options(func: F) -> F:
     """``--model``, ``--speed`` (km/h), ``--spacing`` (m) and ``--boundary``, shared by the
     commands that analyze one vehicle at one speed."""
-    func = click.option(
-        "--boundary",
-        type=click.Choice(["closed", "lead-in", "periodic"]),
-        default="closed",
-        show_default=True,
-        help="closed: remove the grade, close the profile into a smooth loop, steady state; "
-        "lead-in: remove the grade, start from equilibrium, discard the start-up; periodic: "
-        "the paper's (the profile as one period, nothing removed).",
-    )(func)
-    func = click.option(
-        "--spacing", type=float, default=None, help="Contact spacing l [m] (bicycle model)."
-    )(func)
+    func = boundary_option(func)
+    func = spacing_option(func)
     func = click.option(
         "--speed", "speed_kmh", required=True, help="Vehicle speed [km/h], > 0."
     )(func)
@@ -184,6 +267,7 @@ def load_vehicle_with_overrides(
 
 
 SPIKE_CHOICES = ("warn", "remove", "keep")
+DEFAULT_SPIKE_RULE = DEFAULT_SPIKES
 #: The CLI's spike detector: :data:`pitchroll.profile.GLITCH_DETECTOR`.
 SPIKE_DETECTOR: dict[str, Any] = dict(GLITCH_DETECTOR)
 
@@ -215,15 +299,34 @@ def _refuse_envelope(
     )
 
 
+def _remember_window(ctx: click.Context, param: click.Parameter, value: str | None) -> None:
+    if value is None:
+        return
+    try:
+        number = float(value)
+    except ValueError:
+        number = math.nan
+    if not math.isfinite(number):
+        raise click.BadParameter(f"expected a chainage in m, got {value!r}")
+    ctx.meta[f"pitchroll.{param.name}"] = number
+
+
 def profile_options(func: F) -> F:
-    """``--units`` for text profiles, ``--crg-offsets`` for OpenCRG surfaces and ``--spikes``
-    (what to do with isolated spikes); ``--envelope`` is refused with a pointer to
-    ``--footprint``.
+    """``--units`` for text profiles, ``--crg-offsets`` for OpenCRG surfaces, ``--spikes``
+    (what to do with isolated spikes) and ``--start/--end`` (the chainage window);
+    ``--envelope`` is refused with a pointer to ``--footprint``.
 
     All but ``--units`` are kept in the click context (not passed to the command):
-    :func:`read_profile_file` applies them, in that order, to every profile the command
-    reads.
+    :func:`read_profile_file` gives them to :func:`pitchroll.io.read_conditioned` for
+    every profile the command reads.
     """
+    for name, what in (("end", "End"), ("start", "Start")):
+        func = click.option(
+            f"--{name}", name, default=None, expose_value=False, callback=_remember_window,
+            metavar="M",
+            help=f"{what} of the chainage window analysed [m] [default: the record's "
+            f"{name}]; flat constant ends are kept unless this leaves them out.",
+        )(func)
     func = click.option(
         "--envelope",
         default=None,
@@ -243,7 +346,7 @@ def profile_options(func: F) -> F:
     func = click.option(
         "--spikes",
         type=click.Choice(SPIKE_CHOICES),
-        default="warn",
+        default=DEFAULT_SPIKES,
         show_default=True,
         expose_value=False,
         callback=_remember_spikes,
@@ -259,16 +362,32 @@ def profile_options(func: F) -> F:
     return func
 
 
+def profile_reading(ctx: click.Context | None = None) -> dict[str, Any]:
+    """The reading options the user gave, as :func:`pitchroll.io.read_conditioned`'s
+    keywords (``crg_offsets_m``, ``spikes``, ``start_m``, ``end_m``)."""
+    if ctx is None:
+        ctx = click.get_current_context(silent=True)
+    meta = ctx.meta if ctx is not None else {}
+    return {
+        "crg_offsets_m": meta.get("pitchroll.crg_offsets"),
+        "spikes": meta.get("pitchroll.spikes", DEFAULT_SPIKES),
+        "start_m": meta.get("pitchroll.start"),
+        "end_m": meta.get("pitchroll.end"),
+    }
+
+
 def read_profile_file(path: str, units: str | None = None) -> Any:
     """Read a profile with the options the user gave (``--units``, and from the context
-    ``--crg-offsets``, ``--spikes``, ``--envelope``): :func:`pitchroll.io.read_conditioned`."""
+    ``--crg-offsets``, ``--spikes``, ``--start/--end``): :func:`pitchroll.io.read_conditioned`."""
     from pitchroll.io import read_conditioned
 
-    ctx = click.get_current_context(silent=True)
-    meta = ctx.meta if ctx is not None else {}
-    return read_conditioned(
-        path,
-        units=units,
-        crg_offsets_m=meta.get("pitchroll.crg_offsets"),
-        spikes=meta.get("pitchroll.spikes", "warn"),
-    )
+    return read_conditioned(path, units=units, **profile_reading())
+
+
+def say_report_notes(notes: list[str], where: str) -> None:
+    """One warning line for the warnings a report or the demo put into its notes."""
+    if notes:
+        from pitchroll.warn import emit
+
+        emit(f"{len(notes)} warning(s) (spikes, flat ends, lift-off, bandwidth ...) are in "
+             f"the notes of {where}, under Conditioning")

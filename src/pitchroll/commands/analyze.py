@@ -13,6 +13,8 @@ from pitchroll.commands._common import (
     model_options,
     profile_options,
     read_profile_file,
+    refuse_inapplicable,
+    resolve_spacing,
     speed_m_s,
     vehicle_options,
 )
@@ -56,10 +58,15 @@ def command(
 ) -> None:
     """Dynamic tire forces, DLC and std(dF/dt) of a vehicle on PROFILE."""
     speed = speed_m_s(speed_kmh)
+    refuse_inapplicable(model, beta=beta)
+    spacing_m = resolve_spacing(model, spacing)
+    from pitchroll.export import check_outputs
+
+    check_outputs([("--histories", histories_path)], inputs=[profile])
     vehicle = load_vehicle_with_overrides(vehicle_spec, alpha, beta)
     road = read_profile_file(profile, units)
     kwargs: dict[str, Any] = dict(
-        spacing_m=spacing, boundary=boundary, lead_in_m=lead_in_m,
+        spacing_m=spacing_m, boundary=boundary, lead_in_m=lead_in_m,
         histories=histories_path is not None,
     )
     if solver == "spectral":

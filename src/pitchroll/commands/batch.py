@@ -11,6 +11,9 @@ from pitchroll.commands._common import (
     load_vehicle_with_overrides,
     model_options,
     profile_options,
+    quiet_option,
+    resolve_spacing,
+    show_progress,
     speed_m_s,
     vehicle_file_option,
 )
@@ -39,7 +42,7 @@ from pitchroll.commands._common import (
     help="Profiles per Dask task [default: 25].",
 )
 @click.option("--retry-errors", is_flag=True, help="Analyse again files that failed before.")
-@click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary line.")
+@quiet_option
 @profile_options
 @handle_errors
 def command(
@@ -66,6 +69,7 @@ def command(
     from pitchroll import batch
 
     speed = speed_m_s(speed_kmh)
+    spacing = resolve_spacing(model, spacing)
     timeout = batch.check_timeout(timeout_s)
     vehicle = load_vehicle_with_overrides(vehicle_spec)
     meta = click.get_current_context().meta
@@ -75,6 +79,8 @@ def command(
         crg_offsets_m=meta.get("pitchroll.crg_offsets"),
         # workers have no terminal to warn on: "warn" keeps the spikes, as "keep" does
         spikes="remove" if meta.get("pitchroll.spikes") == "remove" else "keep",
+        start_m=meta.get("pitchroll.start"),
+        end_m=meta.get("pitchroll.end"),
     )
     done = 0
 
@@ -87,7 +93,7 @@ def command(
             inputs, params, outdir, workers=workers, scheduler=scheduler,
             files_per_task=files_per_task or batch.DEFAULT_FILES_PER_TASK,
             retry_errors=retry_errors,
-            progress=not quiet and sys.stderr.isatty(),
+            progress=show_progress(quiet),
             on_task_done=count,
             connect_timeout_s=timeout,
         )

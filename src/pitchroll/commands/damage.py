@@ -14,6 +14,8 @@ from pitchroll.commands._common import (
     model_options,
     profile_options,
     read_profile_file,
+    refuse_inapplicable,
+    resolve_spacing,
     speed_m_s,
     vehicle_options,
 )
@@ -104,8 +106,13 @@ def command(
     _positive(payload_factor, "--payload-factor", "a number")
     if not (math.isfinite(payload_fraction) and 0 <= payload_fraction < 1):
         raise OptionError(f"option --payload-fraction must lie in [0, 1), got {payload_fraction!r}")
+    refuse_inapplicable(model, beta=beta, distribution=distribution)
+    spacing_m = resolve_spacing(model, spacing)
     if plot_path is not None:
         _check_plot_path(plot_path)
+    from pitchroll.export import check_outputs
+
+    check_outputs([("--plot", plot_path)], inputs=[profile])
     vehicle = load_vehicle_with_overrides(vehicle_spec, alpha, beta)
     road = read_profile_file(profile, units)
 
@@ -114,7 +121,7 @@ def command(
     result = damage.scenario(
         road, vehicle, model, speed,
         payload_factor=payload_factor, distribution=distribution,
-        payload_fraction=payload_fraction, exponent=exponent, spacing_m=spacing,
+        payload_fraction=payload_fraction, exponent=exponent, spacing_m=spacing_m,
         boundary=boundary, structural_number=structural_number,
         terminal_serviceability=terminal_serviceability,
     )

@@ -15,7 +15,12 @@ from __future__ import annotations
 
 import click
 
-from pitchroll.commands._common import handle_errors
+from pitchroll.commands._common import (
+    handle_errors,
+    quiet_option,
+    say_report_notes,
+    show_progress,
+)
 
 #: Where the demo writes unless told otherwise.
 DEFAULT_OUT = "pitchroll-demo"
@@ -27,8 +32,9 @@ ROUGH_KMH = 10.0
 @click.command("demo")
 @click.option("--out", "out_dir", default=DEFAULT_OUT, show_default=True, type=click.Path(),
               help="Demo folder (an earlier demo there is replaced).")
+@quiet_option
 @handle_errors
-def command(out_dir: str) -> None:
+def command(out_dir: str, quiet: bool) -> None:
     """Reports on the bundled real profiles: a highway profile at 80 km/h, rough courses at
     10 km/h."""
     import tempfile
@@ -49,11 +55,17 @@ def command(out_dir: str) -> None:
     rough = [p for p in profiles if p not in highway]
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
     try:
-        # measured data: its two one-sample glitches (479.0, 1021.0 m) are removed, and said
-        write_report(highway, truck, tmp / "highway", HIGHWAY_KMH / 3.6, spikes="remove",
+        # both pages read as every command does (pitchroll.io.read_conditioned, defaults):
+        # the measured road's two one-sample glitches (479.0, 1021.0 m) are kept and noted,
+        # the courses' flat lead-in and run-out kept and stated
+        progress = show_progress(quiet)
+        notes: list[str] = []
+        write_report(highway, truck, tmp / "highway", HIGHWAY_KMH / 3.6, progress=progress,
+                     notes_out=notes,
                      title=f"pitchroll demo: the seed truck axle on a measured road, "
                            f"{HIGHWAY_KMH:g} km/h")
-        write_report(rough, truck, tmp / "rough-courses", ROUGH_KMH / 3.6,
+        write_report(rough, truck, tmp / "rough-courses", ROUGH_KMH / 3.6, progress=progress,
+                     notes_out=notes,
                      title=f"pitchroll demo: the seed truck axle on rough courses and "
                            f"Belgian block, {ROUGH_KMH:g} km/h")
         (tmp / "index.html").write_text(_INDEX.format(hw=HIGHWAY_KMH, rough=ROUGH_KMH))
@@ -65,6 +77,7 @@ def command(out_dir: str) -> None:
 
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    say_report_notes(notes, "both reports")
     click.echo(f"wrote the demo to {(target / 'index.html').resolve()}")
     click.echo(f"  highway/index.html: measured road at {HIGHWAY_KMH:g} km/h (the paper's speed)")
     click.echo(f"  rough-courses/index.html: ride courses and Belgian block at {ROUGH_KMH:g} km/h")

@@ -38,7 +38,6 @@ def parse_number(value: str | None, option: str, *, positive: bool = False) -> f
     help="Segment length [m], >= the spacing [default: the whole profile as one segment]. "
     "What is left after the last complete segment is reported as a partial one.",
 )
-@click.option("--start", "start", default=None, help="Start of the first segment [m].")
 @click.option(
     "--ltpp", is_flag=True, help="LTPP convention: 300 mm moving average instead of 250 mm."
 )
@@ -48,7 +47,6 @@ def parse_number(value: str | None, option: str, *, positive: bool = False) -> f
 def command(
     profile: str,
     segment: str | None,
-    start: str | None,
     ltpp: bool,
     as_json: bool,
     units: str | None,
@@ -56,10 +54,10 @@ def command(
     """IRI [m/km] of every track of PROFILE in consecutive segments (golden car, 80 km/h).
 
     The last, shorter segment (what is left after the last complete one) is listed,
-    marked partial, and left out of the mean.
+    marked partial, and left out of the mean. The first segment starts at --start (the
+    chainage window every command takes), by default at the record's start.
     """
     segment_m = parse_number(segment, "--segment", positive=True)
-    start_m = parse_number(start, "--start")
     road = read_profile_file(profile, units)
     if segment_m is not None and segment_m < road.dx_m * (1 - 1e-9):
         fail(
@@ -68,7 +66,7 @@ def command(
         )
     from pitchroll.roughness import iri
 
-    result = iri(road, segment_m, start_m=start_m, convention="ltpp" if ltpp else "astm")
+    result = iri(road, segment_m, convention="ltpp" if ltpp else "astm")
     if as_json:
         emit_json(result.as_dict())
         return

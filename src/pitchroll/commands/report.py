@@ -5,9 +5,16 @@ from __future__ import annotations
 import click
 
 from pitchroll.commands._common import (
+    boundary_option,
     handle_errors,
     load_vehicle_with_overrides,
     profile_options,
+    profile_reading,
+    quiet_option,
+    resolve_spacing,
+    say_report_notes,
+    show_progress,
+    spacing_option,
     speed_m_s,
     vehicle_file_option,
 )
@@ -19,11 +26,9 @@ from pitchroll.commands._common import (
 @click.option("--out", "out_dir", required=True, type=click.Path(),
               help="Report folder (created; an earlier report there is replaced).")
 @click.option("--speed", "speed_kmh", default="80", show_default=True, help="Speed [km/h].")
-@click.option("--spacing", "spacing_m", type=float, default=None,
-              help="Contact spacing l of the bicycle model [m] [default: 5].")
-@click.option("--boundary", type=click.Choice(["auto", "closed", "lead-in", "periodic"]),
-              default="auto", show_default=True,
-              help="auto: the default boundary (closed), for roads of any length.")
+@spacing_option
+@boundary_option
+@quiet_option
 @profile_options
 @handle_errors
 def command(
@@ -31,22 +36,25 @@ def command(
     vehicle_spec: str,
     out_dir: str,
     speed_kmh: str,
-    spacing_m: float | None,
+    spacing: float | None,
     boundary: str,
+    quiet: bool,
     units: str | None,
 ) -> None:
     """Write an HTML report of PROFILE...: IRI, PSR, ISO 8608 class, DLC and std(dF/dt)."""
-    from pitchroll.report import DEFAULT_SPACING_M, write_report
+    from pitchroll.report import write_report
 
     speed = speed_m_s(speed_kmh)
     vehicle = load_vehicle_with_overrides(vehicle_spec)
-    meta = click.get_current_context().meta
+    notes: list[str] = []
     page = write_report(
         list(profiles), vehicle, out_dir, speed,
-        spacing_m=DEFAULT_SPACING_M if spacing_m is None else spacing_m,
+        spacing_m=resolve_spacing("bicycle", spacing),  # type: ignore[arg-type]
         boundary=boundary,  # type: ignore[arg-type]
         units=units,
-        spikes=meta.get("pitchroll.spikes", "warn"),
-        crg_offsets_m=meta.get("pitchroll.crg_offsets"),
+        progress=show_progress(quiet),
+        notes_out=notes,
+        **profile_reading(),
     )
+    say_report_notes(notes, str(page))
     click.echo(f"wrote {page}")

@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
-import sys
-
 import click
 
 from pitchroll.commands._common import (
+    DEFAULT_SPACING_M,
     MODEL_CHOICE,
+    boundary_option,
     emit_json,
     handle_errors,
     load_vehicle_with_overrides,
     profile_options,
+    quiet_option,
     read_profile_file,
+    refuse_inapplicable,
+    show_progress,
     speed_m_s,
     vehicle_file_option,
 )
@@ -26,7 +29,9 @@ from pitchroll.commands._common import (
 @click.option("--speeds", "speeds_spec", default=None, help="Speeds [km/h]: START:STOP:N or V1,V2.")
 @click.option("--beta", "beta_spec", default=None, help="beta values: START:STOP:N or V1,V2,...")
 @click.option("--alpha", "alpha_spec", default=None, help="alpha values: START:STOP:N or V1,...")
-@click.option("--spacing", "spacing_spec", default=None, help="Spacing l [m] values (bicycle).")
+@click.option("--spacing", "spacing_spec", default=None, metavar="VALUES",
+              help="Contact spacing l of the bicycle (pitch) model [m]: START:STOP:N or "
+              f"V1,V2 [default: {DEFAULT_SPACING_M:g}]; refused for the other models.")
 @click.option(
     "--set",
     "extra",
@@ -34,14 +39,14 @@ from pitchroll.commands._common import (
     metavar="FIELD=VALUES",
     help="Sweep any vehicle field, e.g. --set tire_stiffness=2e6:4e6:5 (repeatable).",
 )
-@click.option("--boundary", type=click.Choice(["closed", "lead-in", "periodic"]), default="closed",
-              show_default=True)
+@boundary_option
 @click.option("--lead-in", "lead_in_m", type=float, default=None, help="Fixed lead-in [m].")
 @click.option("--json", "as_json", is_flag=True, help="Points as JSON on stdout.")
 @click.option("--out", "out_path", type=click.Path(), default=None,
-              help="Write the results: .nc, .csv or .xlsx.")
+              help="Write the results: .nc, .csv or .xlsx (then stdout gets one summary line, "
+              "not the table).")
 @click.option("--plot", "plot_path", type=click.Path(), default=None, help="Write a figure (.png).")
-@click.option("--quiet", is_flag=True, help="No progress bar.")
+@quiet_option
 @profile_options
 @handle_errors
 def command(
@@ -62,8 +67,12 @@ def command(
     quiet: bool,
     units: str | None,
 ) -> None:
-    """DLC and std(dF/dt) of a vehicle on PROFILE... over a grid of parameters."""
+    """DLC and std(dF/dt) of a vehicle on PROFILE... over a grid of parameters.
+
+    Everything is checked, and the figure drawn in memory, before any file is written.
+    """
     from pitchroll.errors import OptionError
+    from pitchroll.export import check_outputs
     from pitchroll.sweep import range_values, run_sweep
 
     if speeds_spec is not None:
@@ -72,41 +81,76 @@ def command(
         speeds = [speed_m_s(speed_kmh)]
     else:
         raise OptionError("--speed or --speeds is required (km/h)")
+    refuse_inapplicable(model, beta=beta_spec, spacing=spacing_spec)
     grid: dict[str, list[float]] = {}
     if beta_spec is not None:
         grid["beta"] = range_values(beta_spec, "--beta")
     if alpha_spec is not None:
         grid["alpha"] = range_values(alpha_spec, "--alpha")
-    if spacing_spec is not None:
-        grid["spacing_m"] = range_values(spacing_spec, "--spacing")
+    if model == "bicycle":
+        grid["spacing_m"] = ([DEFAULT_SPACING_M] if spacing_spec is None
+                             else range_values(spacing_spec, "--spacing"))
     for item in extra:
         if "=" not in item:
             raise OptionError(f"--set {item!r}: expected FIELD=VALUES, e.g. sprung_mass=5e3:8e3:4")
         name, spec = item.split("=", 1)
-        grid[name.strip()] = range_values(spec, f"--set {name.strip()}")
-    from pitchroll.export import check_outputs
-
-    check_outputs([("--out", out_path), ("--plot", plot_path)], inputs=profiles)
+        name = name.strip()
+        refuse_inapplicable(model, **{name: spec})
+        if model == "quarter" and name.endswith("_2"):
+            raise OptionError(f"--set {name} does not apply to --model quarter: the quarter car "
+                              "has contact 1 only")
+        grid[name] = range_values(spec, f"--set {name}")
     if plot_path is not None and not plot_path.lower().endswith(".png"):
         raise OptionError(f"--plot {plot_path}: the figure must be a .png file")
+    check_outputs([("--out", out_path), ("--plot", plot_path)], inputs=profiles)
+    if out_path is not None:
+        from pathlib import Path
+
+        if Path(out_path).suffix.lower() not in (".nc", ".csv", ".xlsx"):
+            raise OptionError(f"--out {out_path}: unknown output type "
+                              f"'{Path(out_path).suffix}'; allowed: .nc, .csv, .xlsx")
     vehicle = load_vehicle_with_overrides(vehicle_spec)
     roads = [read_profile_file(p, units) for p in profiles]
-    progress = not quiet and sys.stderr.isatty()
     result = run_sweep(roads, vehicle, model, speeds, grid, boundary=boundary,
-                       lead_in_m=lead_in_m, progress=progress)
+                       lead_in_m=lead_in_m, progress=show_progress(quiet))
+    figure = None
+    if plot_path is not None:  # drawn before anything is written: a failure writes nothing
+        from pitchroll.plots import sweep_figure
+
+        figure = sweep_figure(result, roads=roads)
     if out_path is not None:
         from pitchroll.export import write_sweep
 
         write_sweep(result, out_path)
-    if plot_path is not None:
-        from pitchroll.plots import save_sweep_figure
+    if figure is not None and plot_path is not None:
+        from pitchroll.plots import save_figure
 
-        save_sweep_figure(result, plot_path, roads=roads)
+        save_figure(figure, plot_path)
     if as_json:
-        emit_json({"points": result.points()})
+        emit_json({"contacts": list(result.labels), "points": result.points()})
+    elif out_path is not None:
+        click.echo(_summary(result, out_path))
     else:
         from pitchroll.export import sweep_table
 
         click.echo(sweep_table(result).to_string(index=False, float_format=lambda x: f"{x:.6g}"))
-        if out_path:
-            click.echo(f"wrote {out_path}", err=True)
+    if plot_path is not None:
+        click.echo(f"wrote {plot_path}", err=True)
+
+
+def _summary(result: object, out_path: str) -> str:
+    """One line instead of the table when the results went to a file."""
+    import numpy as np
+
+    from pitchroll.sweep import SweepResult
+
+    assert isinstance(result, SweepResult)
+    n_points = int(np.prod(result.dlc.shape[:-1]))
+    dims = ", ".join(f"{n} {len(v)}" for n, v in
+                     [("profiles", result.profiles), ("speeds", result.speeds_m_s),
+                      *result.swept.items()])
+    dlc = result.dlc
+    return (f"wrote {out_path}: {n_points} points x {dlc.shape[-1]} contacts "
+            f"({', '.join(result.labels)}) over {dims}; DLC {np.min(dlc):.4g}-{np.max(dlc):.4g}, "
+            f"std dF/dt {np.min(result.rate_std_N_per_s):.4g}-"
+            f"{np.max(result.rate_std_N_per_s):.4g} N/s")

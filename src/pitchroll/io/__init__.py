@@ -133,10 +133,17 @@ def read_conditioned(
     *,
     units: str | None = None,
     crg_offsets_m: tuple[float, float] | None = None,
-    spikes: str = "keep",
+    spikes: str = "warn",
     envelope_m: float | None = None,
+    start_m: float | None = None,
+    end_m: float | None = None,
 ) -> RoadProfile:
     """Read a profile and condition it the way the commands' options say.
+
+    The steps, in this order, each recorded in the profile's ``history``
+    (:mod:`pitchroll.conditioning`): the chainage window ``start_m``-``end_m``; flat
+    constant ends found and stated (kept: nothing the user did not ask for is dropped);
+    the spike rule; the envelope.
 
     Parameters
     ----------
@@ -147,16 +154,20 @@ def read_conditioned(
     crg_offsets_m : (float, float), optional
         Lateral positions of the left and right wheel tracks on an OpenCRG surface [m]
         (ignored, with a warning, for other formats).
-    spikes : {"keep", "warn", "remove"}
-        Isolated one-sample spikes (:data:`pitchroll.profile.GLITCH_DETECTOR`): kept, kept
-        with a warning naming them, or replaced by interpolation (recorded).
+    spikes : {"warn", "remove", "keep"}
+        Isolated one-sample spikes (:data:`pitchroll.profile.GLITCH_DETECTOR`): kept with a
+        warning naming them (the default of every command), replaced by interpolation, or
+        kept unchecked; recorded in each case.
     envelope_m : float, optional
         Base of the tire-envelopment moving average applied last [m].
+    start_m, end_m : float, optional
+        Chainage window [m] (``--start/--end``); default: the whole record.
     """
     import warnings
 
+    from pitchroll import conditioning
     from pitchroll.errors import PitchrollWarning
-    from pitchroll.profile import GLITCH_DETECTOR
+    from pitchroll.warn import emit
 
     if spikes not in ("keep", "warn", "remove"):
         raise ProfileError(f"spikes must be keep, warn or remove, got {spikes!r}")
@@ -175,16 +186,13 @@ def read_conditioned(
         else:
             options["units"] = units
     road = read_profile(path, **options)
-    if spikes == "remove":
-        road = road.remove_spikes(**GLITCH_DETECTOR)  # type: ignore[arg-type]
-    elif spikes == "warn":
-        found = road.spike_report(**GLITCH_DETECTOR)
-        if found is not None:
-            warnings.warn(
-                f"{road.source}: {found}; they are kept (use --spikes remove to replace them)",
-                PitchrollWarning,
-                stacklevel=2,
-            )
+    road = conditioning.window(road, start_m, end_m)
+    road, flat_note = conditioning.note_flat_ends(road)
+    if flat_note is not None:
+        emit(f"{road.source}: {flat_note}")
+    road, spike_note = conditioning.spikes(road, spikes)
+    if spike_note is not None:
+        emit(spike_note)
     if envelope_m is not None:
         if envelope_m <= road.dx_m:
             warnings.warn(

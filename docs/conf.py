@@ -94,7 +94,7 @@ numpydoc_xref_param_type = False
 numpydoc_attributes_as_param_list = True
 
 # ---- gallery: executed at build time; each example under EXAMPLE_TIME_LIMIT_S
-#: Longest an example may run [s] (issue 13: each under 30 s on this machine).
+#: Most CPU time an example may take [s] (issue 13: each under 30 s on this machine).
 EXAMPLE_TIME_LIMIT_S = 30.0
 _started: dict[str, float] = {}
 
@@ -112,12 +112,14 @@ def _time_limit(gallery_conf: dict, fname: str, when: str) -> None:
     # a warning is shown as the one line the command line would print, not with its source
     warnings.formatwarning = _one_line_warning
     if when == "before":
-        _started[fname] = time.perf_counter()
+        _started[fname] = time.process_time()
         return
-    elapsed = time.perf_counter() - _started.pop(fname, time.perf_counter())
+    # CPU time of the build process (all its threads): what the example costs, whatever
+    # else the machine is running at the same time
+    elapsed = time.process_time() - _started.pop(fname, time.process_time())
     if elapsed > EXAMPLE_TIME_LIMIT_S:
         raise RuntimeError(
-            f"gallery example {fname} ran {elapsed:.1f} s, longer than the "
+            f"gallery example {fname} took {elapsed:.1f} s of CPU, more than the "
             f"{EXAMPLE_TIME_LIMIT_S:.0f} s allowed")
 
 

@@ -39,9 +39,9 @@ from typing import Any
 import numpy as np
 
 from pitchroll import plots
+from pitchroll.conditioning import flat_ends_m, window
 from pitchroll.data import bundled_profile
 from pitchroll.io import read_profile
-from pitchroll.report import trim_constant_ends
 from pitchroll.roughness import iri, psr
 from pitchroll.sweep import SweepResult, run_sweep
 from pitchroll.synthetic import synthesize
@@ -146,7 +146,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
 
     # ---- Figs 4-5: pitch (bicycle model) against the spacing l
     measured = read_profile(bundled_profile("michalsorel_profile_1"))
-    course = trim_constant_ends(read_profile(bundled_profile("detrended_rms_course_1in")))
+    course = read_profile(bundled_profile("detrended_rms_course_1in"))
+    head, tail = flat_ends_m(course)  # its flat 100 m lead-in and run-out left out
+    course = window(course, head[1] if head else None, tail[0] if tail else None)
     grid = {"spacing_m": spacings, "beta": [0.01, 1.0 / 12.0]}
     bike = run_sweep([measured], vehicle, "bicycle", [SPEED_M_S], grid, boundary="lead-in")
     bike_q = run_sweep([measured], vehicle, "quarter", [SPEED_M_S], boundary="lead-in")

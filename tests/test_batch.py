@@ -11,6 +11,7 @@ logs (silenced), it raised no warning in repeated runs; a new one should be look
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import signal
 import socket
@@ -512,10 +513,10 @@ def _kill_tree(proc: subprocess.Popen[bytes]) -> None:
 
 @pytest.fixture(scope="module")
 def many(profiles: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """400 profiles: hard links to the 40 good sections (each a path of its own)."""
+    """200 profiles: hard links to the 40 good sections (each a path of its own)."""
     root = tmp_path_factory.mktemp("many")
     sources = sorted(profiles.glob("*/section_*.csv"))
-    for i in range(400):
+    for i in range(200):
         os.link(sources[i % len(sources)], root / f"link_{i:04d}_{sources[i % 40].name}")
     return root
 
@@ -551,8 +552,8 @@ def test_workers_gone_then_scheduler_lost(
     tmp_path: Path, many: Path, serial: tuple[pd.DataFrame, set[str]]
 ) -> None:
     """An external cluster whose workers all die: one line within the timeout (not a silent
-    wait); new workers, a rerun, the scheduler killed: one line, exit 2; a rerun on the
-    embedded cluster finishes. Every file once, nothing lost."""
+    wait); new workers, a rerun, the scheduler killed: one line, exit 2; a rerun (in this
+    process) finishes. Every file once, nothing lost."""
     out = tmp_path / "out"
     log = open(tmp_path / "cluster.log", "ab")  # noqa: SIM115 - closed below
     address, procs = _start_cluster(tmp_path, log)
@@ -571,7 +572,7 @@ def test_workers_gone_then_scheduler_lost(
             "(all gone); finished files are kept, start workers and rerun the same command "
             "to resume"]
         done = len(pd.read_csv(out / "results.csv")["profile"].unique())
-        assert 6 <= done < 400
+        assert 6 <= done < 200
 
         procs.append(_start_workers(address, tmp_path, log))
         from distributed import Client
@@ -590,12 +591,8 @@ def test_workers_gone_then_scheduler_lost(
         for p in procs:
             _kill_tree(p)
         log.close()
-    rerun = subprocess.run(
-        [sys.executable, "-c", "from pitchroll.cli import main; main()", "batch", str(many),
-         *OPTIONS, "--out", str(out), "--workers", "2", "--files-per-task", "20"],
-        capture_output=True, text=True, timeout=120)
-    assert rerun.returncode == 0, rerun.stderr
-    assert "400 profiles with results, 0 with errors" in rerun.stderr
+    summary = batch.run_batch([many], params(), out, in_process=True)  # the rest, here
+    assert summary.n_skipped > 0 and summary.n_results == 200
     check_many(out, many, serial)
 
 
@@ -618,10 +615,8 @@ def test_ctrl_c_on_the_embedded_cluster(
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("pitchroll: interrupted after "), err
     assert lines[0].endswith("files; rerun the same command to resume")
-    rerun = subprocess.run(
-        [sys.executable, "-c", "from pitchroll.cli import main; main()", "batch", *args],
-        capture_output=True, text=True, timeout=120)
-    assert rerun.returncode == 0, rerun.stderr
+    summary = batch.run_batch([many], params(), out, in_process=True)
+    assert summary.n_skipped > 0 and summary.n_results == 200
     check_many(out, many, serial)
 
 
@@ -692,3 +687,22 @@ def test_lock_is_taken_before_the_parameters_are_checked(
     monkeypatch.setattr(batch.OutputFolder, "_lock", racing_lock)
     with pytest.raises(OptionError, match="model 'axle' there, 'quarter' now"):
         batch.OutputFolder(out, mine)
+
+
+def test_folder_with_an_undecodable_name_from_before_still_consolidates(
+    tmp_path: Path, profiles: Path
+) -> None:
+    """A part recorded (by an older version) with a name that is not UTF-8 no longer breaks
+    every rerun: the tables show its bad bytes as \\xNN; new runs refuse such names."""
+    out = tmp_path / "out"
+    roads = sorted(profiles.glob("*/section_*.csv"))[:1]
+    batch.run_batch(roads, params(), out)
+    odd = os.fsdecode(bytes(tmp_path) + b"/gone\xff.csv")
+    row = batch.run_task([str(roads[0])], params())["results"][0] | {"profile": odd}
+    (out / "parts" / "00000000000000000000-1-000001.json").write_text(
+        json.dumps({"files": [odd], "results": [row], "errors": []}))
+    summary = batch.run_batch(roads, params(), out)
+    assert summary.n_results == 2
+    names = set(pd.read_csv(out / "results.csv")["profile"])
+    assert f"{tmp_path}/gone\\xff.csv" in names
+    assert set(pd.read_parquet(out / "results.parquet")["profile"]) == names

@@ -39,7 +39,14 @@ no lock between writer and reader, and the cost, one small file per 25 profiles
   a worker with the culprit) is tried once more at the end, alone on the cluster, so
   that only the culprit ends up as an error row, never a hang.
 * A file lock (``OUTDIR/.lock``, ``fcntl.flock``, released by the OS when the process
-  dies) refuses a second client writing into the same OUTDIR at the same time.
+  dies) refuses a second client writing into the same OUTDIR at the same time; run.json
+  is checked again once the lock is held (no check-then-act race).
+* Nothing is created before the inputs, OUTDIR and the cluster are known to be usable;
+  a tampered run.json or part is refused with one line; files inside OUTDIR are never
+  inputs; names that are not UTF-8 are refused up front.
+* A lost scheduler, or a cluster without workers, for ``--timeout`` seconds stops the
+  batch with :class:`BatchError` (parts kept); so does a scheduler that never answers.
+* Small batches (:data:`IN_PROCESS_MAX_FILES`) run the same tasks in this process.
 
 Columns of ``results.csv`` / ``results.parquet`` (one row per profile and contact)
 ------------------------------------------------------------------------------------

@@ -7,11 +7,19 @@ STAMP := $(VENV)/.installed
 $(VENV)/bin/python:
 	python3 -m venv $(VENV)
 
+RUNTIME_STAMP := $(VENV)/.installed-runtime
+
+# the package and its runtime dependencies only: what the demo needs
+$(RUNTIME_STAMP): pyproject.toml | $(VENV)/bin/python
+	$(PY) -m pip install -q -e .
+	touch $(RUNTIME_STAMP)
+
+# with the test tools (ruff, mypy, stubs, pytest)
 $(STAMP): pyproject.toml | $(VENV)/bin/python
 	$(PY) -m pip install -q -e '.[test]'
-	touch $(STAMP)
+	touch $(STAMP) $(RUNTIME_STAMP)
 
-demo: $(STAMP)
+demo: $(RUNTIME_STAMP)
 	$(VENV)/bin/pitchroll demo
 
 test: $(STAMP)

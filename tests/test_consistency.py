@@ -242,3 +242,21 @@ def test_contacts_have_the_same_labels_everywhere(tmp_path: Path) -> None:
     stats, _ = report_tables(tmp_path, block, "--speed", "10")
     for model, rows in stats.groupby("model"):
         assert tuple(rows.contact_name) == CONTACT_LABELS[str(model)]
+
+
+# ----------------------------------------------------------------- the README runs as written
+def test_readme_library_snippet_runs_as_written(capsys: pytest.CaptureFixture[str]) -> None:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text.split("As a library", 1)[1]
+    code = section.split("```python", 1)[1].split("```", 1)[0]
+    with pytest.warns(Warning):  # the bundled profile's two spikes: kept and said
+        exec(compile(code, "README.md", "exec"), {})
+    printed = capsys.readouterr().out
+    assert "('front', 'rear')" in printed
+
+
+def test_demo_lists_the_bundled_profiles() -> None:
+    from pitchroll.data import bundled_profiles
+
+    code, out, _ = run("demo", "--list")
+    assert code == 0 and out.split() == [str(p) for p in bundled_profiles()]

@@ -42,7 +42,7 @@ class _Group(click.Group):
 
 #: Subcommand modules under pitchroll.commands, each exposing ``command``.
 COMMANDS = ("analyze", "sweep", "report", "demo", "batch", "damage", "iri", "roughness", "synth",
-            "fleet", "wim")
+            "fleet", "wim", "vehicle")
 
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})

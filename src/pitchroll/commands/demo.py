@@ -32,15 +32,22 @@ ROUGH_KMH = 10.0
 @click.command("demo")
 @click.option("--out", "out_dir", default=DEFAULT_OUT, show_default=True, type=click.Path(),
               help="Demo folder (an earlier demo there is replaced).")
+@click.option("--list", "list_only", is_flag=True,
+              help="Only list the bundled profiles (paths to give any command) and exit.")
 @quiet_option
 @handle_errors
-def command(out_dir: str, quiet: bool) -> None:
+def command(out_dir: str, quiet: bool, list_only: bool) -> None:
     """Reports on the bundled real profiles: a highway profile at 80 km/h, rough courses at
-    10 km/h."""
+    10 km/h (--list: the bundled profiles' paths)."""
     import tempfile
     from pathlib import Path
 
     from pitchroll.data import bundled_profiles
+
+    if list_only:
+        for path in bundled_profiles():
+            click.echo(str(path))
+        return
     from pitchroll.export import check_outputs
     from pitchroll.report import MARKER, _check_target, _move_into_place, write_report
     from pitchroll.vehicle import preset

@@ -176,14 +176,16 @@ def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> C
     a = [[entries[i][j] if j >= i else None for j in range(n)] for i in range(n)]
     original = [list(row) for row in a]  # the updates below make new arrays: no copies
     r = list(rhs)
-    worst = np.full(rhs[0].shape, np.inf)
+    bad = np.zeros(rhs[0].shape, dtype=bool)
+    inverse: list[CArray] = []
     for k in range(n):
         pivot = a[k][k]
-        assert pivot is not None
         diag = original[k][k]
-        assert diag is not None
-        worst = np.minimum(worst, np.abs(pivot) / np.maximum(np.abs(diag), 1e-300))
+        assert pivot is not None and diag is not None
+        # a small pivot (or NaN) sends its frequency to the pivoting solver
+        bad |= ~(np.abs(pivot) >= PIVOT_FLOOR * np.abs(diag))
         inv = 1.0 / pivot
+        inverse.append(inv)
         for i in range(k + 1, n):
             aki = a[k][i]
             if aki is None:
@@ -194,7 +196,10 @@ def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> C
                 if akj is None:
                     continue
                 aij = a[i][j]
-                a[i][j] = -f * akj if aij is None else aij - f * akj
+                if aij is None:
+                    a[i][j] = -f * akj
+                else:
+                    a[i][j] = aij - f * akj
             r[i] = r[i] - f * r[k]
     x: list[CArray] = [np.empty(0, dtype=complex)] * n
     for i in range(n - 1, -1, -1):
@@ -203,20 +208,18 @@ def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> C
             aij = a[i][j]
             if aij is not None:
                 acc = acc - aij * x[j]
-        pivot = a[i][i]
-        assert pivot is not None
-        x[i] = acc / pivot
+        x[i] = acc * inverse[i]
     out = np.stack(x)
-    bad = np.nonzero(~(worst >= PIVOT_FLOOR))  # NaN counts as bad
-    if bad[0].size:
-        zero = np.zeros(bad[0].size, dtype=complex)
-        full = np.empty((bad[0].size, n, n), dtype=complex)
+    idx = np.nonzero(bad)
+    if idx[0].size:
+        zero = np.zeros(idx[0].size, dtype=complex)
+        full = np.empty((idx[0].size, n, n), dtype=complex)
         for i in range(n):
             for j in range(n):
                 e = original[min(i, j)][max(i, j)]
-                full[:, i, j] = zero if e is None else e[bad]
-        b = np.stack([v[bad] for v in rhs], axis=-1)
-        where: tuple[Any, ...] = (slice(None), *bad)
+                full[:, i, j] = zero if e is None else e[idx]
+        b = np.stack([v[idx] for v in rhs], axis=-1)
+        where: tuple[Any, ...] = (slice(None), *idx)
         out[where] = np.linalg.solve(full, b[..., None])[..., 0].T
     return out
 
@@ -282,20 +285,21 @@ def core_response(
         direct_kinds.append(direct_keys.setdefault(key.tobytes(), len(direct_keys)))
         if direct_kinds[-1] == len(t_direct):
             t_direct.append(kt[:, w, None] + iw * ct[:, w, None])
-    # corner j: e = s v / d, g = s t / d (eliminated unsprung mass), force F = a Z - g p,
+    # corner j: e = s v / d, g = s t / d (eliminated unsprung mass), force F = a Z - g p with
+    # a = t (s - w^2 m) / d,
     # stroke p - u = (v p - t Z) / d; direct wheel: F = t (Z - p)
-    coef_e, coef_g, coef_a, coef_v, coef_t, coef_d = [], [], [], [], [], []
+    coef_e, coef_g, coef_a, coef_v, coef_t = [], [], [], [], []
     for k_s, c_s, m_u, k_t, c_t in values:
         s_ = k_s + iw * c_s
         t_ = k_t + iw * c_t
         v_ = t_ - w2 * m_u
-        d_ = s_ + v_
-        coef_e.append(s_ * v_ / d_)
-        coef_g.append(s_ * t_ / d_)
-        coef_a.append(t_ * (s_ - w2 * m_u) / d_)
-        coef_v.append(v_)
-        coef_t.append(t_)
-        coef_d.append(d_)
+        inv_d = 1.0 / (s_ + v_)
+        s_d = s_ * inv_d
+        coef_e.append(s_d * v_)
+        coef_g.append(s_d * t_)
+        coef_a.append(t_ * (s_ - w2 * m_u) * inv_d)
+        coef_v.append(v_ * inv_d)
+        coef_t.append(t_ * inv_d)
     # D_ij = K0_ij + i w C0_ij - w^2 M0_ij + sum_kinds coef_k sum_{t of kind k} R_ti R_tj:
     # one real product with the upper-triangle weights W (P, n_pairs, 3 + n_kinds); a left-
     # right symmetric vehicle's bounce-roll weights cancel exactly (structural zeros)
@@ -334,13 +338,17 @@ def core_response(
     qc = np.moveaxis(solve_symmetric(entries, [rhs[:, i] for i in range(nc)]), 0, 1)
     pq = _real_matmul(rows, qc)  # (P, nt, F): each wheel's parent point
     forces = np.empty((P, nw, F), dtype=complex)
-    stroke = np.zeros((P, nw, F), dtype=complex)
+    stroke = np.empty((P, nw, F), dtype=complex)
+    stroke[:, dw] = 0.0
     for j, w in enumerate(cw):
         k = kinds[j]
-        forces[:, w] = coef_a[k] * Z[:, w] - coef_g[k] * pq[:, j]
-        stroke[:, w] = (coef_v[k] * pq[:, j] - coef_t[k] * Z[:, w]) / coef_d[k]
+        np.multiply(coef_a[k], Z[:, w], out=forces[:, w])
+        forces[:, w] -= coef_g[k] * pq[:, j]
+        np.multiply(coef_v[k], pq[:, j], out=stroke[:, w])  # (v p - t Z) / d
+        stroke[:, w] -= coef_t[k] * Z[:, w]
     for j, w in enumerate(dw):
-        forces[:, w] = t_direct[direct_kinds[j]] * (Z[:, w] - pq[:, nco + j])
+        np.subtract(Z[:, w], pq[:, nco + j], out=forces[:, w])
+        forces[:, w] *= t_direct[direct_kinds[j]]
     return forces, qc, stroke
 
 
@@ -362,13 +370,22 @@ def _std(road: RoadSpectrum, spectra: CArray, speed_m_s: float, first: int) -> A
         return np.zeros(0)
     if not road.setup.periodic:
         return statistics(road, spectra, speed_m_s, first, histories=False)[0]
-    n = road.n_fft
-    weight = np.full(spectra.shape[-1], 2.0)
+    return np.sqrt(_power_sums(spectra, _parseval_weights(road))) / road.n_fft
+
+
+def _parseval_weights(road: RoadSpectrum) -> Array:
+    """Parseval's weights of an rfft: 2, but 0 for the mean and an even record's Nyquist."""
+    weight = np.full(road.kappa_rad_per_m.size, 2.0)
     weight[0] = 0.0  # the mean is not part of the standard deviation
-    if n % 2 == 0:
+    if road.n_fft % 2 == 0:
         weight[-1] = 0.0
-    power = spectra.real**2 + spectra.imag**2
-    return np.asarray(np.sqrt(power @ weight) / n, dtype=float)
+    return weight
+
+
+def _power_sums(spectra: CArray, weight: Array) -> Array:
+    """``sum_k weight_k |X_k|^2`` per row, as one real product over the interleaved parts."""
+    parts = np.ascontiguousarray(spectra).view(np.float64)
+    return np.asarray(np.square(parts) @ np.repeat(weight, 2), dtype=float)
 
 
 def analyze(
@@ -482,13 +499,10 @@ def _result(
     if road.setup.periodic and not histories:
         # Parseval as spectral.statistics, |i w F|^2 = w^2 |F|^2 from one power spectrum
         n = road.n_fft
-        weight = np.full(omega.size, 2.0)
-        weight[0] = 0.0
-        if n % 2 == 0:
-            weight[-1] = 0.0
-        power = forces.real**2 + forces.imag**2
-        f_std = np.sqrt(power @ weight) / n
-        r_std = np.sqrt(power @ (weight * omega**2)) / n
+        weight = _parseval_weights(road)
+        square = np.square(np.ascontiguousarray(forces).view(np.float64))
+        f_std = np.sqrt(square @ np.repeat(weight, 2)) / n
+        r_std = np.sqrt(square @ np.repeat(weight * omega**2, 2)) / n
         f_hist = r_hist = None
     else:
         f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,

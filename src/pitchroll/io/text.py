@@ -42,8 +42,11 @@ _SPLIT = re.compile(r"[,;\t ]+")
 _SUFFIX_UNIT = re.compile(r"_(m|mm|cm|um|in|ft)$", re.IGNORECASE)
 #: Bytes sniffed for the layout (encoding, header, delimiter) [bytes].
 SNIFF_BYTES = 64 * 1024
-#: Bytes handed to pyarrow per block [bytes].
+#: Bytes read and rewritten per chunk for pyarrow (and in the decimal-comma scan) [bytes].
 BLOCK_BYTES = 1 << 20
+#: pyarrow's CSV block [bytes]: its working set grows with it (~45 MiB at 1 MiB, ~20 MiB
+#: at 128 KiB, measured with benchmarks/bench_memory.py); 256 KiB keeps most of the speed.
+PYARROW_BLOCK_BYTES = 1 << 18
 #: Longest line accepted [characters]: a profile row is a few dozen.
 MAX_LINE_CHARS = 1 << 16
 _NEWLINE = re.compile(rb"\r\n|\r|\n")
@@ -314,7 +317,7 @@ def _fast_table(
     import pyarrow.csv as pacsv
 
     names = [f"c{i}" for i in range(ncol)]
-    read_options = pacsv.ReadOptions(column_names=names, block_size=BLOCK_BYTES,
+    read_options = pacsv.ReadOptions(column_names=names, block_size=PYARROW_BLOCK_BYTES,
                                      use_threads=False)
     sep = "," if delimiter is None or decimal_comma else delimiter
     parse_options = pacsv.ParseOptions(delimiter=sep, quote_char=False, escape_char=False,

@@ -176,3 +176,25 @@ def test_fleet_several_profiles_rank_the_network(profiles: tuple[str, str, str],
     assert list(table["rank"]) == list(range(1, len(table) + 1))
     assert table["peak_amplification"].is_monotonic_decreasing
     assert {Path(p).name for p in table["profile"]} == {"road_a.csv", "road_b.csv"}
+
+
+def test_report_with_a_fleet_section(profiles: tuple[str, str, str], tmp_path: Path,
+                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("MPLCONFIGDIR", str(tmp_path / "mpl"))
+    fleet_file = tmp_path / "axle.toml"
+    fleet_file.write_text('[[fleet.vehicle]]\nvehicle = "seed-truck-axle"\nmodel = "axle"\n'
+                          'count = 50\nspeed_kmh = [70.0, 90.0]\n')
+    short = tmp_path / "road_a.csv"  # a short road: the report's own sweeps are the cost
+    write_profile(synthesize(60.0, 0.05, iso_class="A", coherence="isotropic", seed=4,
+                             band_cycles_per_m=(0.05, 2.0)), short)
+    out = tmp_path / "report"
+    r = invoke("report", str(short), "--out", str(out), "--fleet", str(fleet_file), "-q")
+    assert r.exit_code == 0, r.output
+    page = (out / "index.html").read_text()
+    assert "<h2>Fleet: where the road is loaded hardest</h2>" in page
+    assert page.index("<h2>Fleet") < page.index("<h2>Parameters</h2>")
+    assert (out / "fleet_map_road_a.csv").exists() and (out / "fleet_hotspots_road_a.csv").exists()
+    assert "road_a: fleet amplification map" in page
+    bad = invoke("report", profiles[0], "--out", str(tmp_path / "r2"), "--fleet",
+                 str(tmp_path / "none.toml"))
+    assert "none.toml" in one_error(bad) and not (tmp_path / "r2").exists()

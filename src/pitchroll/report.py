@@ -100,6 +100,7 @@ def write_report(
     end_m: float | None = None,
     progress: bool = False,
     notes_out: list[str] | None = None,
+    fleet: Any = None,
 ) -> Path:
     """Write the HTML report (and its CSVs) of `profile_paths` into `out_dir`, atomically.
 
@@ -137,6 +138,10 @@ def write_report(
         kept and stated, never trimmed behind the user's back.
     progress : bool
         Show a progress bar on stderr (tqdm).
+    fleet : pitchroll.fleet.Fleet or str or Path, optional
+        A fleet (or fleet TOML file): adds the section "Fleet: where the road is loaded
+        hardest" (:func:`pitchroll.fleet.report_section`: per road the summary, the worst
+        stretches and the amplification map).
     notes_out : list, optional
         Receives the warnings raised while reading and computing (they are not raised
         again: the report lists them in its notes, under Conditioning).
@@ -177,6 +182,10 @@ def write_report(
     if not spacings or any(not (math.isfinite(s) and s > 0) for s in spacings):
         raise OptionError("spacings must be finite numbers > 0 m")
     car = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
+    if fleet is not None and not hasattr(fleet, "entries"):
+        from pitchroll.fleet import load_fleet
+
+        fleet = load_fleet(fleet)
     if boundary == "auto":
         boundary = bnd.DEFAULT_BOUNDARY  # type: ignore[assignment]
 
@@ -203,7 +212,8 @@ def write_report(
         bar.set_postfix_str("figures", refresh=False)
         tmp = make_temporary_folder(target)
         try:
-            _write_all(tmp, roads, car, float(speed_m_s), spacing_m, betas, boundary, title)
+            _write_all(tmp, roads, car, float(speed_m_s), spacing_m, betas, boundary, title,
+                       fleet)
             bar.update(1)
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
@@ -370,6 +380,7 @@ def _write_all(
     betas: tuple[float, ...],
     boundary: str,
     title: str | None,
+    fleet: Any = None,
 ) -> None:
     import pandas as pd
 
@@ -466,8 +477,17 @@ def _write_all(
     stats_table = _statistics_frame(roads)
     roughness_table.to_csv(folder / "roughness.csv", index=False, float_format="%.10g")
     stats_table.to_csv(folder / "statistics.csv", index=False, float_format="%.10g")
+    fleet_html = ""
+    if fleet is not None:  # pitchroll.fleet: per road the map, summary and worst stretches
+        from pitchroll.fleet import report_section
+
+        fleet_html, fleet_figures = report_section(
+            [(r.name, r.profile) for r in roads], fleet, folder, _png, _figure,
+            boundary=boundary)
+        figures.extend(fleet_figures)
     page = _html(roads, vehicle, speed, spacing, betas, boundary, title, roughness_table,
                  stats_table, figures)
+    page = page.replace("<h2>Parameters</h2>", fleet_html + "<h2>Parameters</h2>", 1)
     (folder / "index.html").write_text(page, encoding="utf-8")
 
 

@@ -26,6 +26,8 @@ from pitchroll.commands._common import (
 @click.option("--out", "out_dir", required=True, type=click.Path(),
               help="Report folder (created; an earlier report there is replaced).")
 @click.option("--speed", "speed_kmh", default="80", show_default=True, help="Speed [km/h].")
+@click.option("--fleet", "fleet_path", default=None, type=click.Path(dir_okay=False),
+              help="Fleet TOML file: adds a fleet section per road (docs/fleets.md).")
 @spacing_option
 @boundary_option
 @quiet_option
@@ -36,6 +38,7 @@ def command(
     vehicle_spec: str,
     out_dir: str,
     speed_kmh: str,
+    fleet_path: str | None,
     spacing: float | None,
     boundary: str,
     quiet: bool,
@@ -54,6 +57,7 @@ def command(
         units=units,
         progress=show_progress(quiet),
         notes_out=notes,
+        fleet=fleet_path,
         **profile_reading(),
     )
     say_report_notes(notes, str(page))

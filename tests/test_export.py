@@ -205,3 +205,15 @@ def test_foreign_folder_refused(tmp_path: Path) -> None:
         _publish(target, {"index.html": "1"})
     assert [p.name for p in target.iterdir()] == ["thesis.tex"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine"]
+
+
+def test_errors_inside_a_temporary_folder_name_the_target(tmp_path: Path) -> None:
+    target = tmp_path / "report"
+    tmp = export.make_temporary_folder(target)
+    exc = PermissionError(13, "Permission denied", str(tmp / "psd.csv"))
+    renamed = export.renamed_error(exc, tmp, target)
+    assert isinstance(renamed, PermissionError)
+    assert renamed.filename == str(target / "psd.csv")
+    other = ValueError("no file named")
+    assert export.renamed_error(other, tmp, target) is other
+    tmp.rmdir()

@@ -202,6 +202,12 @@ def _check_distinct(option: str, path: Path, seen: list[tuple[str, Path]]) -> No
 
 
 # ------------------------------------------------------------------------ writing files
+def renamed_error(exc: BaseException, tmp: str | Path, target: str | Path) -> BaseException:
+    """`exc` naming `target` where it named the temporary `tmp` (a file or a folder, whose
+    files it then names inside `target`); `exc` itself if it names neither."""
+    return _renamed(exc, os.fspath(tmp), Path(target)) or exc
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path beside `path`; move it into place only if the block succeeds.
@@ -235,8 +241,9 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 def _renamed(exc: BaseException, tmp: str, target: Path) -> BaseException | None:
     """`exc` with the temporary path replaced by the target's, or None if it names neither."""
     if isinstance(exc, OSError) and exc.filename is not None:
-        if os.fspath(exc.filename) == tmp or tmp in str(exc):
-            return type(exc)(exc.errno, exc.strerror or str(exc), str(target))
+        name = os.fspath(exc.filename)
+        if isinstance(name, str) and name.startswith(tmp):
+            return type(exc)(exc.errno, exc.strerror or str(exc), str(target) + name[len(tmp):])
         return None
     text = str(exc)
     if not isinstance(exc, Exception) or tmp not in text:

@@ -4,6 +4,8 @@ the independent time-domain solver."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -375,3 +377,17 @@ def test_b_double_chain_of_hitches_and_massless_beam() -> None:
     # the massless beam is the spectral solver's only
     with pytest.raises(OptionError, match="massless"):
         multibody.simulate(prof, desc, 25.0)
+
+
+def test_dlc_per_axle_figure(tmp_path: Path) -> None:
+    from pitchroll.vehicle_plots import axle_dlc, plot_dlc_per_axle
+
+    res = multibody.analyze(road(), load_whole_vehicle("vbi2d-2a3-3d"), 20.0)
+    axles, dlc, x = axle_dlc(res)
+    assert axles == [f"axle {i}" for i in range(1, 6)]
+    assert dlc.shape == (5, 2) and np.array_equal(dlc.ravel(), res.dlc)
+    assert x.tolist() == [0.0, 3.0, 10.6, 11.7, 12.8]
+    ax = plot_dlc_per_axle([res, res], names=["a", "b"])
+    assert len(ax.patches) == 20
+    ax.figure.savefig(tmp_path / "dlc.png")
+    assert (tmp_path / "dlc.png").stat().st_size > 1000

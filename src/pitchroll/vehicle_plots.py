@@ -63,5 +63,7 @@ def plot_dlc_per_axle(results: Result | Sequence[Result], ax: Any = None,
     ax.set_ylabel("DLC [-]")
     ax.set_title(f"DLC per axle: {getattr(items[0].vehicle, 'name', 'vehicle')} at "
                  f"{items[0].speed_m_s * 3.6:.0f} km/h")
-    ax.legend(fontsize="small")
+    top = max(float(np.max(axle_dlc(res)[1])) for res in items)
+    ax.set_ylim(0.0, 1.3 * top if top > 0 else 1.0)  # room for the legend above the bars
+    ax.legend(fontsize="small", ncol=min(4, n_res * sides), loc="upper center")
     return ax

@@ -280,6 +280,9 @@ def _binary_data(p: Path, n_channels: int) -> tuple[Path, NDArray[np.float64]]:
             f"{bin_path}: binary data cut short: {len(raw)} bytes is not a whole number of "
             f"{n_channels}-channel scans ({scan} bytes each)"
         )
+    from pitchroll.limits import check_samples
+
+    check_samples(len(raw) / scan, f"{bin_path}: binary data", ProfileError)
     data = np.frombuffer(raw, dtype="<f4").astype(float).reshape(-1, n_channels)
     return bin_path, data
 

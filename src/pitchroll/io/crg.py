@@ -14,8 +14,12 @@ line outside any section) starts the road data, one row per reference-line stati
 Channels (``D:`` lines, in column order): ``long section N`` (N = 1 at
 ``LONG_SECTION_V_RIGHT``, stepping ``LONG_SECTION_V_INCREMENT`` to the left) or
 ``long section at v = X``; ``reference line phi`` (heading) is skipped; ``reference line
-slope`` is integrated into the reference-line height and ``reference line banking`` adds
-``banking * v``. ``REFERENCE_LINE_START_Z`` is added as a constant.
+slope`` is summed into the reference-line height the way the OpenCRG C API does it (value i
+belongs to the step from row i-1 to row i; ``REFERENCE_LINE_START_S`` without a channel) and
+``reference line banking`` (or ``REFERENCE_LINE_START_B``) adds ``banking * v``. The
+modifiers of ``$ROAD_CRG_MODS`` are applied as the C API applies them, or refused with a
+clear message; ``docs/formats.md`` lists each, with what pitchroll does differently
+(stored heights kept where the C API's default modifiers would shift them by a constant).
 
 The wheel tracks are cut at lateral offsets v [m] (positive to the left of the
 reference line) by linear interpolation between the two neighbouring long sections.

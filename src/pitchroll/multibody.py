@@ -51,7 +51,7 @@ from pitchroll.errors import OptionError, ProfileError
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
 from pitchroll.spectral import RoadSpectrum, road_spectrum, statistics
-from pitchroll.tire import check_footprint, footprint_factor
+from pitchroll.tire import check_footprint, footprint_factor, lift_off_fraction
 
 Array = NDArray[np.float64]
 CArray = NDArray[np.complex128]
@@ -512,7 +512,7 @@ def _result(
     else:
         check = f_hist
     static = v.static_load_N
-    lift = np.mean(static[:, None] + check <= 0.0, axis=-1)
+    lift = lift_off_fraction(static, check)
     extras = ({} if points is None
               else body_outputs(road, v, speed_m_s, first, q, stroke, omega, points))
     hop = wheel_hop_hz(v.M, v.K)
@@ -775,7 +775,7 @@ def simulate(
         footprint_m=tuple(float(f) for f in feet),
         dx_m=float(dx),
         wheel_hop_hz=float(wheel_hop_hz(v.M, v.K)),
-        lift_off_fraction=np.mean(static[:, None] + f_hist <= 0.0, axis=-1),
+        lift_off_fraction=lift_off_fraction(static, f_hist),
     )
     lines = _warnings(result)
     if lines:

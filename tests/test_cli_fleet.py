@@ -131,7 +131,7 @@ def test_fleet_one_track_profile_with_axle_model(profiles: tuple[str, str, str],
 def test_wim_json_and_stretch(profiles: tuple[str, str, str], tmp_path: Path) -> None:
     out = tmp_path / "stretch.csv"
     r = invoke("wim", profiles[0], "--at", "200", "--json", "--out", str(out),
-               "--half-width", "20")
+               "--half-width", "20", "--plot", str(tmp_path / "wim.png"))
     assert r.exit_code == 0, r.output
     d = json.loads(r.stdout)
     assert "dynamic-load part" in d["note"]
@@ -141,6 +141,7 @@ def test_wim_json_and_stretch(profiles: tuple[str, str, str], tmp_path: Path) ->
     assert g["p2_5"] <= g["mean"] <= g["p97_5"] and g["std"] >= 0
     assert "tandem" in d["per_type"]["fleet"]["group_error"]  # the example's 1.3 m bicycle
     assert 180.0 <= d["best_at_m"] <= 220.0
+    assert (tmp_path / "wim.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     import pandas as pd
 
     stretch = pd.read_csv(out)
@@ -159,6 +160,8 @@ def test_wim_text_and_errors(profiles: tuple[str, str, str], tmp_path: Path) -> 
                                               "--half-width", "-1"))
     assert ".csv" in one_error(invoke("wim", profiles[0], "--at", "100", "--out",
                                       str(tmp_path / "x.txt")))
+    assert ".png" in one_error(invoke("wim", profiles[0], "--at", "100", "--plot",
+                                      str(tmp_path / "x.jpg")))
 
 
 def test_fleet_several_profiles_rank_the_network(profiles: tuple[str, str, str],

@@ -325,3 +325,22 @@ def plot_stretch(assessment: WimAssessment, ax: Any = None) -> Any:
     ax.set_title("dynamic-load part of the WIM gross-weight error over the fleet", fontsize=10)
     ax.legend(fontsize=7, ncol=5, loc="upper center")
     return ax
+
+
+def write_plot(assessment: WimAssessment, path: str) -> None:
+    """:func:`plot_stretch` to a PNG file, atomically."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pitchroll.export import atomic_path
+
+    ax = plot_stretch(assessment)
+    figure = ax.get_figure(root=True)
+    figure.tight_layout()
+    try:
+        with atomic_path(path) as tmp:
+            figure.savefig(tmp, format="png", dpi=110)
+    finally:
+        plt.close(figure)

@@ -23,13 +23,15 @@ from pitchroll.commands.fleet import fleet_options, footprint_from_context
               help="Search X +- this distance for the best place [m].")
 @click.option("--out", "out_path", default=None, type=click.Path(dir_okay=False),
               help="Write the stretch (x_m, GVW error mean and std, axle ratio std) to CSV.")
+@click.option("--plot", "plot_path", default=None, type=click.Path(dir_okay=False),
+              help="Write the GVW error along the stretch to this PNG file.")
 @fleet_options
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
 @profile_options
 @handle_errors
 def command(profile: str, at_m: float, fleet_path: str | None, half_width_m: float,
-            out_path: str | None, boundary: str, workers: int | None, as_json: bool,
-            units: str | None) -> None:
+            out_path: str | None, plot_path: str | None, boundary: str,
+            workers: int | None, as_json: bool, units: str | None) -> None:
     """Axle-load ratio, gross-weight and axle-group (tandem, tridem) error of a WIM scale at
     X on PROFILE over a fleet: mean, standard deviation and 95 % interval per vehicle type and
     for the fleet, and along X +- 100 m. Predicts the dynamic-load part of the WIM error only.
@@ -40,6 +42,8 @@ def command(profile: str, at_m: float, fleet_path: str | None, half_width_m: flo
 
     if out_path is not None and not out_path.lower().endswith(".csv"):
         raise OptionError(f"option --out: {out_path} must be a .csv file name")
+    if plot_path is not None and not plot_path.lower().endswith(".png"):
+        raise OptionError(f"option --plot: {plot_path} must be a .png file name")
     road = read_profile_file(profile, units)
     fleet = fl.load_fleet(fleet_path or fl.example_fleet_path(road.n_tracks))
     run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_from_context(),
@@ -47,6 +51,8 @@ def command(profile: str, at_m: float, fleet_path: str | None, half_width_m: flo
     assessment = wim.wim_assessment(run, at_m, half_width_m)
     if out_path is not None:
         wim.write_stretch(assessment, out_path)
+    if plot_path is not None:
+        wim.write_plot(assessment, plot_path)
     if as_json:
         emit_json({**assessment.to_dict(), "fleet": fleet.to_dict(),
                    "warnings": list(run.warnings)})

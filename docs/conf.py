@@ -145,7 +145,11 @@ sphinx_gallery_conf = {
 # ---- HTML: pydata-sphinx-theme, everything served from the build folder (works offline)
 html_theme = "pydata_sphinx_theme"
 html_title = f"pitchroll {release}"
-html_static_path: list[str] = []
+html_static_path = ["_static"]
+html_css_files = ["pitchroll.css"]
+# pages outside a section need no section navigation: their width goes to the tables
+html_sidebars = {page: [] for page in ("index", "getting-started", "validation", "cli",
+                                        "method", "seed-equations", "nomenclature")}
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,

@@ -196,3 +196,111 @@ def test_sweep_figure_plots_along_the_longest_swept_parameter(roads, vehicle, tm
     fig = save_sweep_figure(result, tmp_path / "s.png")
     assert "spacing" in fig.axes[0].get_xlabel()
     assert list(fig.axes[0].get_lines()[0].get_xdata()) == [1.0, 2.0, 3.0, 4.0]
+
+
+def _legend_texts(fig):
+    texts = []
+    for ax in fig.axes:
+        if ax.get_legend() is not None:
+            texts += [t.get_text() for t in ax.get_legend().get_texts()]
+    for leg in fig.legends:
+        texts += [t.get_text() for t in leg.get_texts()]
+    return texts
+
+
+def test_sweep_legend_names_roads_and_contacts_once(roads, vehicle):
+    """One road, two contacts: the curve is named by the road, the line styles by the
+    glossary's contact labels, each once (no 'front / front', no contact name as a road)."""
+    from pitchroll.plots import sweep_figure
+
+    for model, contacts in (("bicycle", ["front", "rear"]), ("axle", ["left", "right"])):
+        grid = {"beta": [0.01, 0.1, 0.25]} | ({"spacing_m": [4.0]} if model == "bicycle" else {})
+        res = run_sweep(roads[:1], vehicle, model, [SPEED], grid, boundary="periodic")
+        texts = _legend_texts(sweep_figure(res, roads=roads[:1]))
+        assert texts.count(contacts[0]) == 1 and texts.count(contacts[1]) == 1, texts
+        assert "quarter car" in texts
+        road_entries = [t for t in texts if t not in (*contacts, "quarter car")]
+        assert road_entries and all(not any(c in t for c in contacts) for t in road_entries)
+
+
+def test_speed_competes_for_the_axis_and_every_curve_has_its_colour(roads, vehicle):
+    from pitchroll.plots import sweep_figure
+
+    speeds = [v / 3.6 for v in (40, 60, 80, 100, 120)]
+    res = run_sweep(roads[:1], vehicle, "axle", speeds, {"beta": [0.01, 0.2]},
+                    boundary="periodic")
+    fig = sweep_figure(res, roads=roads[:1])
+    assert "speed" in fig.axes[0].get_xlabel()  # 5 speeds beat 2 betas
+    # two speeds along beta: one colour per speed
+    res = run_sweep(roads[:1], vehicle, "axle", speeds[:2], {"beta": [0.01, 0.1, 0.2]},
+                    boundary="periodic")
+    ax = sweep_figure(res, roads=roads[:1]).axes[0]
+    assert "beta" in ax.get_xlabel()
+    data = [ln for ln in ax.get_lines() if (ln.get_gid() or "").startswith("sweep:")]
+    colour = {ln.get_gid().split(":")[1].split(",")[1]: ln.get_color() for ln in data}
+    assert len(colour) == 2 and len(set(colour.values())) == 2
+
+
+def test_alpha_family_draws_without_the_reference(roads, vehicle, tmp_path):
+    """The quarter car varies with alpha: with alpha off the axis the reference cannot be
+    drawn, so the figure leaves it out (and says so) instead of failing."""
+    from pitchroll.plots import sweep_figure
+
+    res = run_sweep(roads[:1], vehicle, "axle", [SPEED],
+                    {"alpha": [0.4, 0.6], "beta": [0.01, 0.1, 0.25]}, boundary="periodic")
+    fig = sweep_figure(res, roads=roads[:1])
+    assert "reference not drawn" in fig._suptitle.get_text()
+    assert not [ln for ln in fig.axes[0].get_lines() if (ln.get_gid() or "").startswith("q")]
+
+
+def test_cli_sweep_plot_checked_before_out_is_written(roads, tmp_path):
+    """--out and --plot: both written, or (bad --plot) neither; with --out one summary line."""
+    from click.testing import CliRunner
+
+    from pitchroll.cli import main
+    from pitchroll.io import write_profile
+
+    road = tmp_path / "road.csv"
+    write_profile(roads[1], road)
+    base = ["sweep", str(road), "--model", "axle", "--speed", "80", "--alpha", "0.3,0.5",
+            "--beta", "0.01,0.1,0.2", "--boundary", "periodic", "-q",
+            "--out", str(tmp_path / "s.nc")]
+    result = CliRunner().invoke(main, [*base, "--plot", str(tmp_path / "s.png")])
+    assert result.exit_code == 0, result.stderr
+    assert (tmp_path / "s.nc").exists() and _is_png(tmp_path / "s.png")
+    lines = result.stdout.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"wrote {tmp_path / 's.nc'}: 6 points")
+    (tmp_path / "s.nc").unlink()
+    result = CliRunner().invoke(main, [*base, "--plot", str(tmp_path / "no" / "s.png")])
+    assert result.exit_code == 2 and not (tmp_path / "s.nc").exists()
+
+
+def test_damage_figure_of_a_long_history_is_readable(tmp_path):
+    """20,000 samples: one panel per contact drawn as min-max bands (not 20,000-point
+    lines), the WSF, a zoom at full resolution; no legend over any data."""
+    from pitchroll import damage as dmg
+    from pitchroll.plots import damage_figure, save_figure
+
+    road = synthesize(1000.0, 0.05, iso_class="C", seed=3)
+    res = analyze(road, preset("seed-truck-axle"), "axle", SPEED)
+    spatial = dmg.spatial_damage(res)
+    fig = damage_figure(spatial, labels=res.labels)
+    panels = [ax for ax in fig.axes if ax.get_ylabel()]
+    assert len(panels) >= 4  # left, right, WSF, zoom (+ its twin)
+    for ax in fig.axes[:3]:
+        assert all(len(ln.get_xdata()) <= 2000 for ln in ax.get_lines())
+    lo, hi = fig.axes[-2].get_xlim() if len(fig.axes) > 4 else fig.axes[3].get_xlim()
+    assert 0 < hi - lo <= 40.0 + 1e-9
+    path = tmp_path / "d.png"
+    save_figure(fig, path)
+    assert _is_png(path)
+    fig.canvas.draw()
+    for ax in fig.axes:
+        legend = ax.get_legend()
+        if legend is None:
+            continue
+        box = legend.get_window_extent()
+        # each legend sits right of its axes: it covers no data
+        assert box.x0 >= ax.get_window_extent().x1 - 1, ax.get_ylabel()
+    texts = _legend_texts(fig)
+    assert any(t.startswith("left") for t in texts) and any(t.startswith("right") for t in texts)

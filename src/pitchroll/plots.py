@@ -148,6 +148,140 @@ def plot_damage_along_road(
     return ax
 
 
+#: Longest record drawn sample by sample in the overview panels; longer ones are drawn as
+#: the min-max band of bins (a 20,000-sample history would otherwise be a solid band).
+OVERVIEW_SAMPLES = 2000
+#: Length of the zoomed window of :func:`damage_figure` [m].
+ZOOM_WINDOW_M = 40.0
+
+
+def _envelope(x: NDArray[np.float64], y: NDArray[np.float64], n_bins: int) -> tuple[
+    NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]
+]:
+    """Bin centres, minima and maxima of `y` over `n_bins` equal runs of samples."""
+    edges = np.linspace(0, y.size, n_bins + 1).astype(int)
+    lo = np.minimum.reduceat(y, edges[:-1])
+    hi = np.maximum.reduceat(y, edges[:-1])
+    centre = 0.5 * (x[edges[:-1]] + x[np.maximum(edges[1:] - 1, 0)])
+    return centre, lo, hi
+
+
+def damage_figure(
+    spatial: Any,
+    *,
+    labels: Sequence[str] | None = None,
+    window_m: tuple[float, float] | None = None,
+    title: str | None = None,
+) -> Any:
+    """The damage along the road, readable for any record length: one panel per contact
+    with its load ratio (P_s + F) / P_s [-] and 95th percentile, one with the weighted
+    stress factor [-] of each wheel path and its peaks, and a zoomed window at full
+    resolution around the highest peak (shaded in the panels above).
+
+    Records longer than :data:`OVERVIEW_SAMPLES` are drawn in the overview panels as the
+    min-max band per bin, which shows every extreme a sample-by-sample line would hide.
+
+    Parameters
+    ----------
+    spatial : pitchroll.damage.SpatialDamage
+    labels : sequence of str, optional
+        Contact labels (:attr:`pitchroll.result.Result.labels`); default ``contact 1`` ...
+    window_m : (float, float), optional
+        The zoomed window [m] (default :data:`ZOOM_WINDOW_M` around the highest WSF peak).
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    x = np.asarray(spatial.distance_m, dtype=float)
+    ratio = np.atleast_2d(np.asarray(spatial.load_ratio, dtype=float))
+    offsets = np.asarray(spatial.contact_offset_m, dtype=float)
+    p95 = np.asarray(spatial.p95_load_ratio, dtype=float)
+    loc = np.asarray(spatial.location_m, dtype=float)
+    wsf = np.atleast_2d(np.asarray(spatial.wsf, dtype=float))
+    peaks_x = np.atleast_2d(np.asarray(spatial.peak_location_m, dtype=float))
+    peaks_w = np.atleast_2d(np.asarray(spatial.peak_wsf, dtype=float))
+    n_c = ratio.shape[0]
+    names = list(labels) if labels is not None else [f"contact {i + 1}" for i in range(n_c)]
+    if window_m is None:
+        p, k = np.unravel_index(int(np.argmax(peaks_w)), peaks_w.shape) if peaks_w.size \
+            else (0, 0)
+        centre = float(peaks_x[p, k]) if peaks_w.size else float(loc[loc.size // 2])
+        half = min(ZOOM_WINDOW_M, 0.5 * (loc[-1] - loc[0])) / 2
+        lo_m = max(float(loc[0]), centre - half)
+        window_m = (lo_m, min(float(loc[-1]), lo_m + 2 * half))
+    colors = ["tab:blue", "tab:orange", "tab:green", "tab:red"]
+    path_colors = ["tab:red", "tab:purple"]
+    fig = Figure(figsize=(11.0, 2.1 * (n_c + 2) + 0.6), layout="constrained")
+    axes = fig.subplots(n_c + 2, 1)
+    overview = axes[: n_c + 1]
+    for ax in overview[1:]:
+        ax.sharex(overview[0])
+    for i in range(n_c):
+        ax = axes[i]
+        xi = x + offsets[i]
+        color = colors[i % len(colors)]
+        if xi.size > OVERVIEW_SAMPLES:
+            c, lo, hi = _envelope(xi, ratio[i], OVERVIEW_SAMPLES // 2)
+            width = (xi[-1] - xi[0]) / (OVERVIEW_SAMPLES // 2)
+            ax.fill_between(c, lo, hi, color=color, alpha=0.55, lw=0,
+                            label=f"{names[i]}: load, min-max per {width:.2g} m")
+        else:
+            ax.plot(xi, ratio[i], lw=0.8, color=color, label=f"{names[i]}: load")
+        ax.axhline(p95[i], color="k", ls=":", lw=1.0, label=f"95th percentile {p95[i]:.3f}")
+        ax.axhline(1.0, color="0.5", lw=0.6)
+        ax.axhline(0.0, color="0.3", lw=0.6, ls="--", label="zero load (lift-off below)")
+        ax.set_ylabel("load / static [-]")
+        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.0, 1.0),
+                  borderaxespad=0.0, frameon=False)
+    ax = axes[n_c]
+    for p_i, w in enumerate(wsf):
+        if loc.size > OVERVIEW_SAMPLES:  # the binned maxima: the peaks stay, the band goes
+            c, _, hi = _envelope(loc, w, OVERVIEW_SAMPLES // 2)
+            ax.plot(c, hi, lw=0.8, color=path_colors[p_i % 2],
+                    label=f"WSF, {spatial.path_names[p_i]} (max per bin)")
+        else:
+            ax.plot(loc, w, lw=0.8, color=path_colors[p_i % 2],
+                    label=f"WSF, {spatial.path_names[p_i]}")
+        ax.plot(peaks_x[p_i], peaks_w[p_i], "v", color=path_colors[p_i % 2], ms=5,
+                mec="k", mew=0.5, label=f"peaks, {spatial.path_names[p_i]}")
+    ax.set_ylabel(f"WSF, n = {spatial.exponent:g} [-]")
+    ax.set_xlabel("distance [m]")
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.0, 1.0),
+              borderaxespad=0.0, frameon=False)
+    for a in overview:
+        a.axvspan(*window_m, color="0.85", zorder=0, lw=0)
+        a.grid(True, lw=0.3, alpha=0.5)
+    # the zoom: every sample of every contact, and the WSF on a twin axis
+    zoom = axes[-1]
+    for i in range(n_c):
+        xi = x + offsets[i]
+        inside = (xi >= window_m[0]) & (xi <= window_m[1])
+        zoom.plot(xi[inside], ratio[i][inside], lw=1.0, color=colors[i % len(colors)],
+                  label=f"{names[i]}: load")
+    zoom.axhline(1.0, color="0.5", lw=0.6)
+    zoom.set_xlim(*window_m)
+    zoom.set_ylabel("load / static [-]")
+    zoom.set_xlabel(f"distance [m] (zoom: {window_m[0]:.1f}-{window_m[1]:.1f} m, shaded above)")
+    zoom.grid(True, lw=0.3, alpha=0.5)
+    twin = zoom.twinx()
+    inside = (loc >= window_m[0]) & (loc <= window_m[1])
+    for p_i, w in enumerate(wsf):
+        twin.plot(loc[inside], w[inside], lw=1.0, ls="--", color=path_colors[p_i % 2],
+                  label=f"WSF, {spatial.path_names[p_i]}")
+    twin.set_ylabel("WSF [-]")
+    h1, l1 = zoom.get_legend_handles_labels()
+    h2, l2 = twin.get_legend_handles_labels()
+    zoom.legend(h1 + h2, l1 + l2, fontsize="small", loc="upper left",
+                bbox_to_anchor=(1.06, 1.0), borderaxespad=0.0, frameon=False)
+    fig.suptitle(title or f"Dynamic load and weighted stress factor (Cebon) along the road, "
+                 f"{x.size} samples")
+    return fig
+
+
 # ------------------------------------------------------------------ sweeps and histories
 #: Display labels of the swept parameters (units in brackets).
 SWEPT_LABELS = {

@@ -126,20 +126,10 @@ def command(
         terminal_serviceability=terminal_serviceability,
     )
     if plot_path is not None:
-        import matplotlib
+        from pitchroll.plots import damage_figure, save_figure
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        from pitchroll.export import atomic_path
-        from pitchroll.plots import plot_damage_along_road
-
-        ax = plot_damage_along_road(result.loaded.spatial)
-        figure = ax.get_figure(root=True)
-        assert figure is not None
-        with atomic_path(plot_path) as tmp:
-            figure.savefig(tmp, format="png", dpi=120)
-        plt.close(figure)
+        figure = damage_figure(result.loaded.spatial, labels=result.loaded.result.labels)
+        save_figure(figure, plot_path, dpi=120)
     if as_json:
         emit_json(result.to_dict())
     else:

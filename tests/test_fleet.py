@@ -529,3 +529,22 @@ def test_report_section(tmp_path: Path, smooth_road: RoadProfile) -> None:
     assert [f[3] for f in figures] == ["fleet_map_a.csv"] and figures[0][2] == "png-data"
     assert {p.name for p in tmp_path.iterdir()} == {"fleet_map_a.csv", "fleet_hotspots_a.csv",
                                                    "fleet_map_a.png"}
+
+
+def test_wim_a_wheel_off_the_road_weighs_nothing() -> None:
+    base = _static_result("axle")
+    force = np.zeros_like(base.force_N)
+    i = 2000
+    force[0, i] = -1.5 * base.static_load_N[0]  # left wheel pulled off the road at X
+    force[1, i] = 0.2 * base.static_load_N[1]
+    from dataclasses import replace
+
+    result = replace(base, force_N=force)
+    entry = fleet.FleetEntry("a", SEED, "axle", None, (fleet.Case(1.0, 20.0, 1.0),))
+    passage = fleet.Passage(0, "a", entry.cases[0], fleet.wheel_loads(result), result)
+    fr = fleet.FleetRun(fleet.Fleet(entries=(entry,)), RoadProfile(np.zeros((2, 4000)), DX),
+                        (passage,), "closed", 0.0)
+    a = wim.wim_assessment(fr, i * DX, half_width_m=1.0)
+    ps = base.static_load_N
+    expected = (0.0 + 1.2 * ps[1]) / ps.sum() - 1  # the left wheel weighs 0, not -0.5 P_s
+    assert a.per_type["fleet"]["gvw_error"]["mean"] == pytest.approx(expected, rel=1e-12)

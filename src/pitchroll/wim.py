@@ -4,14 +4,15 @@ A scale at X weighs each axle (all its wheels, which share an offset behind the 
 axle) by the instantaneous load there, P_w(X) of :mod:`pitchroll.fleet` (F1), computed
 from the one spectral solution per vehicle type, payload and speed. Per passage:
 
-    axle ratio      r_a = sum_{w in a} P_w(X) / sum_{w in a} P_s,w                     (W1)
-    GVW error       e = sum_w P_w(X) / sum_w P_s,w - 1                                 (W2)
+    axle ratio      r_a = sum_{w in a} max(0, P_w(X)) / sum_{w in a} P_s,w             (W1)
+    GVW error       e = sum_w max(0, P_w(X)) / sum_w P_s,w - 1                         (W2)
     group error     the same over the axles of a tandem or tridem                      (W3)
 
-Groups are consecutive axles no more than :data:`GROUP_SPACING_M` = 2.44 m (96 in)
-apart, the upper spacing of a tandem axle in 23 CFR 658.5; 2 axles are a tandem, 3 a
-tridem. The bicycle model's two contacts are two axles (each standing for both wheels of
-its axle, so its ratios are those of the axle). Over the fleet (weights: counts x payload
+(a wheel off the road weighs nothing: the linear model's negative loads count as 0).
+Groups are consecutive axles no more than :data:`GROUP_SPACING_M` = 2.44 m (96 in) apart,
+the upper spacing of a tandem axle in 23 CFR 658.5; 2 axles are a tandem, 3 a tridem. The
+bicycle model's two contacts are two axles (each standing for both wheels of its axle, so
+its ratios are those of the axle). Over the fleet (weights: counts x payload
 and speed weights) each quantity's weighted mean, standard deviation and 95 % interval
 (2.5 and 97.5 % weighted percentiles, inverted CDF) are given per vehicle type and for the
 fleet; along X +- :data:`WIM_HALF_WIDTH_M` the fleet's GVW error mean and standard deviation
@@ -111,9 +112,10 @@ class WimAssessment:
     at_m : float
         The scale's chainage [m] (the nearest road position of the map).
     per_type : dict
-        For each type and ``"fleet"``: ``axle_ratio``, ``gvw_error``, ``group_error``
-        (``tandem``/``tridem`` when the type has them), each mean, std, 95 % interval
-        [-] (errors as fractions: 0.05 = 5 %).
+        For each type and ``"fleet"``: ``weight``, ``axle_ratio``, ``gvw_error`` and
+        ``group_error`` (``tandem``/``tridem`` when the type has them), each with ``mean``,
+        ``std``, ``rms`` and the ``p2_5``, ``p5``, ``p50``, ``p95``, ``p97_5`` points [-]
+        (errors as fractions: 0.05 = 5 %).
     stretch_x_m : ndarray
         Positions X +- half width [m].
     stretch_gvw_mean, stretch_gvw_std, stretch_axle_std : ndarray
@@ -183,7 +185,7 @@ def _wim_samples(run: FleetRun, lo: int, hi: int) -> list[dict[str, Any]]:
     samples = []
     for p in run.passages:
         s = lo - p.loads.first_index
-        loads = p.loads.load_N[:, s: s + hi - lo]
+        loads = np.maximum(p.loads.load_N[:, s: s + hi - lo], 0.0)  # a scale feels no tension
         axles = _axles(p.loads)
         inst = np.vstack([loads[a].sum(axis=0) for a in axles])
         static = np.array([p.loads.static_load_N[a].sum() for a in axles])

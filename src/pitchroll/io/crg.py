@@ -287,7 +287,7 @@ def _binary_rows(
             f"header is not a whole number of {RECORD_SIZE}-byte records"
         )
     check_samples(len(block) / size / n_channels, f"{p}: the {h.fmt} road data", ProfileError)
-    values = np.frombuffer(block, dtype=f">f{size}").astype(float)
+    values = np.frombuffer(block, dtype=f">f{size}")  # a view: columns converted when used
     per_record = RECORD_SIZE // size
     if n_rows is None:
         n_rows = values.size // n_channels
@@ -484,15 +484,19 @@ def read_crg(
     v = np.array([float(ch.v_m or 0.0) for ch in order])
     if np.any(np.diff(v) <= 0):
         raise ProfileError(f"{p}: two long sections share the same lateral position v")
-    columns = [h.channels.index(ch) for ch in order]
-    grid = data[:, columns] * np.array([HEIGHT_UNITS[ch.unit.lower()] for ch in order])
+    # only the sections the tracks (and a reference point) fall between are converted
+    keep = _needed_sections(v, offsets_m, mods)
+    columns = [h.channels.index(order[k]) for k in keep]
+    grid = data[:, columns].astype(float)
+    grid *= np.array([HEIGHT_UNITS[order[k].unit.lower()] for k in keep])
     slope = _channel(h, data, "slope")
     bank = _channel(h, data, "banking")
     del data
 
     surface = _Surface(
         grid=grid,
-        v=v,
+        v=v[keep],
+        v_all=v,
         u0=float(start_u),
         inc=float(inc),
         slope=slope,
@@ -508,7 +512,7 @@ def read_crg(
     u = surface.u0 + surface.inc * np.arange(n, dtype=float)
 
     tracks = []
-    v = surface.v
+    v = surface.v_all
     for label, offset in zip(("left", "right"), offsets_m, strict=True):
         offset = float(offset)
         if not (np.isfinite(offset) and v[0] - _TOL <= offset <= v[-1] + _TOL):
@@ -517,7 +521,7 @@ def read_crg(
                 f"(long sections span v = {v[0]:+.3f} to {v[-1]:+.3f} m); choose offsets_m "
                 "inside it"
             )
-        z = _cut(surface.grid, v, offset) + base + surface.dz
+        z = _cut(surface.grid, surface.v, offset) + base + surface.dz
         if surface.has_bank:
             z = z + _banking(surface) * offset
         for a, b in _nan_runs(z):
@@ -556,7 +560,7 @@ def _channel(h: _Header, data: NDArray[np.float64], kind: str) -> NDArray[np.flo
     would carry it into every later height)."""
     for index, ch in enumerate(h.channels):
         if ch.kind == kind:
-            values = data[:, index].copy()
+            values = data[:, index].astype(float)
             bad = np.flatnonzero(np.isnan(values))
             # the slope of row 0 is never used (it belongs to the step before the first row)
             if kind == "slope":
@@ -574,8 +578,9 @@ def _channel(h: _Header, data: NDArray[np.float64], kind: str) -> NDArray[np.flo
 class _Surface:
     """The surface as the C API holds it between loading and evaluation."""
 
-    grid: NDArray[np.float64]  # (n_rows, n_sections) [m], sections sorted by v
-    v: NDArray[np.float64]  # lateral positions of the sections [m]
+    grid: NDArray[np.float64]  # (n_rows, n_kept) [m], the sections kept, sorted by v
+    v: NDArray[np.float64]  # lateral positions of the kept sections [m]
+    v_all: NDArray[np.float64]  # lateral positions of all sections [m]
     u0: float  # first station [m]
     inc: float  # station step [m]
     slope: NDArray[np.float64] | None  # slope channel [m/m]
@@ -643,6 +648,32 @@ def _cut(grid: NDArray[np.float64], v: NDArray[np.float64], offset: float) -> ND
     return grid[:, j] + w * (grid[:, j + 1] - grid[:, j])
 
 
+def _needed_sections(
+    v: NDArray[np.float64], offsets_m: tuple[float, float], mods: dict[str, tuple[int, float]]
+) -> list[int]:
+    """Indices of the long sections the heights are cut from: the two around each track
+    offset and around a modifiers' reference point (all of them for GRID_NAN_MODE 2, which
+    copies across the road). Keeps the grid small on wide surfaces (341 sections on the
+    Belgian block, 4 used)."""
+    if v.size <= 2 or ("GRID_NAN_MODE" in mods and mods["GRID_NAN_MODE"][1] == 2):
+        return list(range(v.size))
+    width = mods["SCALE_WIDTH"][1] if "SCALE_WIDTH" in mods else 1.0
+    vv = v * (width if width > 0 else 1.0)
+    points = [float(o) for o in offsets_m]
+    if any(k in mods for k in REFPOINT_MODIFIERS):
+        v_ref = mods["REFPOINT_V"][1] if "REFPOINT_V" in mods else 0.0
+        if "REFPOINT_V_FRACTION" in mods:
+            v_ref = (vv[0] + mods["REFPOINT_V_FRACTION"][1] * (vv[-1] - vv[0])
+                     + (mods["REFPOINT_V_OFFSET"][1] if "REFPOINT_V_OFFSET" in mods else 0.0))
+        points.append(v_ref)
+    keep = {0, 1}
+    for point in points:
+        if np.isfinite(point):
+            j = int(np.clip(np.searchsorted(vv, point, side="right") - 1, 0, v.size - 2))
+            keep.update((j, j + 1))
+    return sorted(keep)
+
+
 def _check_modifiers(h: _Header) -> dict[str, tuple[int, float]]:
     """The modifiers of a ``$ROAD_CRG_MODS`` section (none without one), unknown ones
     warned about (the C API ignores them too)."""
@@ -708,6 +739,7 @@ def _apply_modifiers(p: Path, s: _Surface, mods: dict[str, tuple[int, float]]) -
         applied.append(f"SCALE_LENGTH = {value('SCALE_LENGTH'):g}")
     if "SCALE_WIDTH" in mods:
         s.v = s.v * value("SCALE_WIDTH")
+        s.v_all = s.v_all * value("SCALE_WIDTH")
         applied.append(f"SCALE_WIDTH = {value('SCALE_WIDTH'):g}")
     if "GRID_NAN_MODE" in mods:
         mode, offset = value("GRID_NAN_MODE"), value("GRID_NAN_OFFSET", 0.0)
@@ -732,7 +764,7 @@ def _apply_modifiers(p: Path, s: _Surface, mods: dict[str, tuple[int, float]]) -
                      + value("REFPOINT_U_OFFSET", 0.0))
         v_ref = value("REFPOINT_V", 0.0)
         if "REFPOINT_V_FRACTION" in mods:
-            v_ref = (s.v[0] + value("REFPOINT_V_FRACTION") * (s.v[-1] - s.v[0])
+            v_ref = (s.v_all[0] + value("REFPOINT_V_FRACTION") * (s.v_all[-1] - s.v_all[0])
                      + value("REFPOINT_V_OFFSET", 0.0))
         z_ref = _evaluate(p, s, u_ref, v_ref, u_last)
         s.dz = value("REFPOINT_Z", 0.0) - z_ref
@@ -767,12 +799,12 @@ def _evaluate(p: Path, s: _Surface, u: float, v: float, u_last: float) -> float:
     the grid, linear in the reference line and banking. Outside the grid, or on missing
     cells, the C API's border options would decide: refused."""
     if not (np.isfinite(u) and np.isfinite(v)) or not (
-        s.u0 - _TOL <= u <= u_last + _TOL and s.v[0] - _TOL <= v <= s.v[-1] + _TOL
+        s.u0 - _TOL <= u <= u_last + _TOL and s.v_all[0] - _TOL <= v <= s.v_all[-1] + _TOL
     ):
         raise ProfileError(
             f"{p}: the modifiers' reference point (u, v) = ({u:g}, {v:g}) m lies outside the "
-            f"surface (u {s.u0:g}-{u_last:g} m, v {s.v[0]:g}-{s.v[-1]:g} m); not applied by "
-            "this reader"
+            f"surface (u {s.u0:g}-{u_last:g} m, v {s.v_all[0]:g}-{s.v_all[-1]:g} m); not "
+            "applied by this reader"
         )
     frac = min(max((u - s.u0) / s.inc, 0.0), s.grid.shape[0] - 1.0)
     i = min(int(frac), s.grid.shape[0] - 2)

@@ -161,11 +161,13 @@ def test_republishing_keeps_files_the_project_did_not_write(tmp_path: Path) -> N
     assert listed == ["beta_a.csv", "index.html", "sub/x.csv"]
     (target / "notes.txt").write_text("mine")
     (target / "sub" / "mine.txt").write_text("mine too")
+    (target / "empty").mkdir()  # someone's empty folder is kept too
     _publish(target, {"index.html": "2", "beta_b.csv": "2"})
     assert (target / "index.html").read_text() == "2"
     assert not (target / "beta_a.csv").exists() and not (target / "sub" / "x.csv").exists()
     assert (target / "notes.txt").read_text() == "mine"
     assert (target / "sub" / "mine.txt").read_text() == "mine too"
+    assert (target / "empty").is_dir()
     assert export.read_manifest(target) == {"index.html", "beta_b.csv"}
     # a name the new folder writes that someone else's file already has: refused, untouched
     (target / "beta_c.csv").write_text("theirs")
@@ -217,3 +219,11 @@ def test_errors_inside_a_temporary_folder_name_the_target(tmp_path: Path) -> Non
     other = ValueError("no file named")
     assert export.renamed_error(other, tmp, target) is other
     tmp.rmdir()
+
+
+def test_an_empty_folder_someone_made_is_kept(tmp_path: Path) -> None:
+    target = tmp_path / "report"
+    _publish(target, {"index.html": "1"})
+    (target / "drafts").mkdir()
+    _publish(target, {"index.html": "2"})
+    assert (target / "drafts").is_dir() and (target / "index.html").read_text() == "2"

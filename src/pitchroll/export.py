@@ -263,12 +263,15 @@ def make_temporary_folder(target: str | Path) -> Path:
 
 
 def _listing(folder: Path) -> set[str]:
-    """Every file (and symbolic link) below `folder`, as POSIX paths relative to it."""
+    """Every file (and symbolic link) below `folder`, as POSIX paths relative to it, and
+    every empty folder (with a trailing ``/``, so that someone's empty folder counts too)."""
     out: set[str] = set()
     for root, dirs, names in os.walk(folder, followlinks=False):
         rel = Path(root).relative_to(folder)
         out.update((rel / n).as_posix() for n in names)
         out.update((rel / d).as_posix() for d in dirs if (Path(root) / d).is_symlink())
+        if not dirs and not names and rel != Path("."):
+            out.add(rel.as_posix() + "/")
     return out
 
 

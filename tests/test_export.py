@@ -227,3 +227,17 @@ def test_an_empty_folder_someone_made_is_kept(tmp_path: Path) -> None:
     (target / "drafts").mkdir()
     _publish(target, {"index.html": "2"})
     assert (target / "drafts").is_dir() and (target / "index.html").read_text() == "2"
+
+
+def test_a_temporary_file_that_cannot_be_made_is_named_as_the_target(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import tempfile
+
+    def refuse(**kwargs: object) -> tuple[int, str]:
+        raise PermissionError(13, "Permission denied", f"{kwargs['dir']}/.x.nc.9wfpz4s_.nc")
+
+    monkeypatch.setattr(tempfile, "mkstemp", refuse)
+    with pytest.raises(PermissionError) as info, export.atomic_path(tmp_path / "x.nc"):
+        pass
+    assert info.value.filename == str(tmp_path / "x.nc")

@@ -221,7 +221,10 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
         raise OptionError(f"{shown(target)}: the folder {shown(parent)} does not exist")
-    fd, tmp = tempfile.mkstemp(dir=parent, prefix=f".{target.name}.", suffix=target.suffix)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=parent, prefix=f".{target.name}.", suffix=target.suffix)
+    except OSError as exc:  # name the file the user asked for, not our temporary one
+        raise type(exc)(exc.errno, exc.strerror or str(exc), str(target)) from None
     os.close(fd)
     try:
         try:

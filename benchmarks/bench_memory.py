@@ -10,7 +10,8 @@ subprocess: everything is imported first, the peak-RSS counter is reset
 where sample bytes = samples x tracks x 8 (the float64 elevations the profile holds: 64 MiB
 at 2^22). Measured: ``read`` (``pitchroll.io.read_profile``, the streaming reader),
 ``read+spectral`` (read, then ``spectral.analyze`` with the axle model at 80 km/h, no force
-histories, as ``pitchroll analyze`` runs it), and ``old-read`` (the reader before the
+histories, as ``pitchroll analyze`` runs it), with ``--time-domain`` also
+``read+time-domain`` (``timedomain.simulate``), and ``old-read`` (the reader before the
 streaming one, kept here in a few lines as the baseline: the whole file in memory, split
 into lines, ``np.loadtxt``). The target of issue 14 is <= 4x for read+spectral.
 
@@ -32,6 +33,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 
 MODES = ("old-read", "read", "read+spectral")
+#: With --time-domain (slow: minutes at 2^22).
+TIME_DOMAIN = "read+time-domain"
 
 
 def old_read(path: Path):  # type: ignore[no-untyped-def]
@@ -59,7 +62,7 @@ def child(mode: str, path: Path) -> None:
     import numpy as np  # noqa: F401  (imports before the baseline)
     import pyarrow.csv  # noqa: F401
 
-    from pitchroll import spectral
+    from pitchroll import spectral, timedomain
     from pitchroll.io import read_profile
     from pitchroll.vehicle import preset
 
@@ -70,6 +73,8 @@ def child(mode: str, path: Path) -> None:
     prof = old_read(path) if mode == "old-read" else read_profile(path)
     if mode == "read+spectral":
         spectral.analyze(prof, vehicle, "axle", 80 / 3.6, histories=False)
+    elif mode == TIME_DOMAIN:
+        timedomain.simulate(prof, vehicle, "axle", 80 / 3.6)
     seconds = time.perf_counter() - t0
     peak = _status("VmHWM") - before
     print(peak, prof.n_samples, prof.n_tracks, seconds)
@@ -103,6 +108,8 @@ def main() -> None:
     parser.add_argument("--child", nargs=2, metavar=("MODE", "PATH"))
     parser.add_argument("--sizes", type=int, nargs="+", default=[20, 22],
                         help="log2 of the sample counts [default 20 22]")
+    parser.add_argument("--time-domain", action="store_true",
+                        help="also measure read + the time-domain solver (slow)")
     args = parser.parse_args()
     if args.child:
         child(args.child[0], Path(args.child[1]))
@@ -116,10 +123,10 @@ def main() -> None:
             print(f"2^{k} samples x 2 tracks, CSV {size_mb:.0f} MB, "
                   f"sample bytes {2**k * 2 * 8 / 2**20:.0f} MiB")
             ratios = {}
-            for mode in MODES:
+            for mode in MODES + ((TIME_DOMAIN,) if args.time_domain else ()):
                 peak, n, tracks, seconds = measure(mode, path)
                 ratios[mode] = peak / (n * tracks * 8)
-                print(f"  {mode:14s} peak {peak / 2**20:7.0f} MiB = {ratios[mode]:5.2f} x sample "
+                print(f"  {mode:16s} peak {peak / 2**20:7.0f} MiB = {ratios[mode]:5.2f} x sample "
                       f"bytes  ({seconds:.2f} s)")
             verdict = "meets" if ratios["read+spectral"] <= 4 else "misses"
             print(f"  read+spectral {verdict} the 4x target; old reader / new reader memory "

@@ -284,3 +284,12 @@ def test_endless_line_refused(tmp_path: Path) -> None:
     path.write_bytes(b"0," + b"1" * 3_000_000)
     with pytest.raises(ProfileError, match=r"line\.csv, line 1: longer than 65536 characters"):
         read_profile(path)
+
+
+def test_latin1_header_same_on_both_paths(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    path = tmp_path / "latin.csv"
+    path.write_bytes("distance;Höhe_mm\n".encode("latin-1") + rows(fmt="{x:g};{z:g}").encode())
+    fast = read_profile(path)
+    monkeypatch.setattr(text, "_fast_table", lambda *args, **kwargs: None)
+    careful = read_profile(path)
+    assert fast.track_names == careful.track_names == ("Höhe",)

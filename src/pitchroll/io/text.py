@@ -429,7 +429,8 @@ def _careful_table(
             tokens = [t for t in _SPLIT.split(data) if t]
             if not _all_numbers(tokens) and not header_seen and not tokens[0][:1].isdigit():
                 header_seen = True
-                header_line = stripped
+                # the header decoded as the fast path does (UTF-8, else Latin-1)
+                header_line = _decode(stripped.encode("utf-8", "surrogateescape"))
                 continue
             delimiter = next((d for d in (";", ",") if d in data), None)
             if header_seen:

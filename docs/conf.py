@@ -160,3 +160,24 @@ html_theme_options = {
 }
 html_show_sourcelink = False
 html_context = {"default_mode": "light"}
+
+
+def _unlisted_pages() -> list[str]:
+    """Top-level pages (``docs/*.md``) that no toctree of the start page or the guide lists."""
+    listed = set()
+    for index in (DOCS / "index.md", DOCS / "guide" / "index.md"):
+        listed |= {line.strip().rsplit("/", 1)[-1] for line in index.read_text().splitlines()}
+    return sorted(p.stem for p in DOCS.glob("*.md") if p.stem != "index" and p.stem not in listed)
+
+
+def _list_new_pages(app: object, docname: str, source: list[str]) -> None:
+    """A page written next to the others is on the site from its first commit on: the start
+    page's navigation lists it until the guide or the start page does."""
+    if docname == "index" and (extra := _unlisted_pages()):
+        source[0] += "\n```{toctree}\n:hidden:\n\n" + "\n".join(extra) + "\n```\n"
+
+
+def setup(app: object) -> None:
+    app.connect("source-read", _list_new_pages)  # type: ignore[attr-defined]
+    # the start page is read again at every build, so that the list is current
+    app.connect("env-get-outdated", lambda *args: ["index"])  # type: ignore[attr-defined]

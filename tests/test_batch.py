@@ -77,6 +77,13 @@ def check_complete(out: Path, profiles: Path, serial: tuple[pd.DataFrame, set[st
     """Every input exactly once, results as the serial run's within 1e-12."""
     table = pd.read_csv(out / "results.csv")
     errors = pd.read_csv(out / "errors.csv")
+    # the CSV's glossary names (units as suffixes, contact labels) = the parquet's
+    parquet = pd.read_parquet(out / "results.parquet")
+    assert list(table.columns) == list(batch.csv_table(parquet, params().model).columns)
+    assert list(table["profile"]) == list(parquet["profile"])
+    assert set(table["contact"]) <= {"left", "right"}
+    np.testing.assert_allclose(table["rdf_std_N_per_s"], parquet["rdf_std"], rtol=1e-12)
+    table = parquet
     files = {str(p) for p in batch.expand_inputs([profiles])}
     assert len(files) == N_GOOD + len(BAD)
     assert not table.duplicated(["profile", "contact"]).any()
@@ -523,7 +530,7 @@ def many(profiles: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def check_many(out: Path, many: Path, serial: tuple[pd.DataFrame, set[str]]) -> None:
     """Every link exactly once, with the numbers of its source section."""
-    table = pd.read_csv(out / "results.csv")
+    table = pd.read_parquet(out / "results.parquet")  # typed: contact numbers
     assert pd.read_csv(out / "errors.csv").empty
     assert not table.duplicated(["profile", "contact"]).any()
     assert set(table["profile"]) == {str(p.resolve()) for p in many.iterdir()}

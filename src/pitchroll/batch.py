@@ -54,7 +54,10 @@ Columns of ``results.csv`` / ``results.parquet`` (one row per profile and contac
 dF/dt [N/s], ``static_load`` [N], ``force_std`` std of the dynamic force [N],
 ``iri_left``, ``iri_right`` whole-profile IRI of track 1 and 2 [m/km] (NaN when the
 track is absent or too short for the IRI's 11 m initialization), ``length_m`` the
-profile's length [m]. ``errors.csv``: ``profile``, ``error``. For large runs read
+profile's length [m]. ``results.csv`` names them as every pitchroll CSV does
+(:func:`csv_table`, ``docs/nomenclature.md``): ``rdf_std_N_per_s``, ``static_load_N``,
+``force_std_N``, ``iri_left_m_per_km`` ..., contacts by label (``left``, ``front``,
+``wheel``). ``errors.csv``: ``profile``, ``error``. For large runs read
 ``results.parquet`` (typed, compressed, about a third of the CSV's size).
 """
 
@@ -661,12 +664,27 @@ class OutputFolder:
         err = pd.DataFrame([errors[f] | {"profile": shown(f)} for f in sorted(errors)],
                            columns=list(ERROR_COLUMNS))
         with atomic_path(self.path / "results.csv") as tmp:
-            table.to_csv(tmp, index=False)
+            csv_table(table, self.params.model).to_csv(tmp, index=False)
         with atomic_path(self.path / "results.parquet") as tmp:
             table.to_parquet(tmp, index=False)
         with atomic_path(self.path / "errors.csv") as tmp:
             err.to_csv(tmp, index=False)
         return len(results), len(errors)
+
+
+def csv_table(table: Any, model: str) -> Any:
+    """The results as ``results.csv`` holds them: the glossary's CSV names
+    (``docs/nomenclature.md``): units as column suffixes (``rdf_std_N_per_s``,
+    ``static_load_N``, ``iri_left_m_per_km``) and the contacts by label (``left``,
+    ``front``, ``wheel``); ``results.parquet`` keeps the bare keys and contact numbers."""
+    from pitchroll.names import column_name
+    from pitchroll.result import CONTACT_LABELS
+
+    labels = CONTACT_LABELS.get(model, ())
+    out = table.copy()
+    out["contact"] = [labels[c - 1] if 0 < c <= len(labels) else f"contact {c}"
+                      for c in out["contact"]]
+    return out.rename(columns={c: column_name(c, u) for c, u in RESULT_UNITS.items()})
 
 
 # --------------------------------------------------------------------------- running

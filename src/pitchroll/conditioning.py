@@ -94,11 +94,12 @@ def note_flat_ends(profile: RoadProfile) -> tuple[RoadProfile, str | None]:
     head, tail = flat_ends_m(profile)
     if head is None and tail is None:
         return profile, None
-    parts = [f"{a:g}-{b:g} m" for a, b in (head, tail) if a is not None and b is not None]
+    runs = [r for r in (head, tail) if r is not None]
+    parts = [f"{a:g}-{b:g} m" for a, b in runs]
     x = profile.distance_m
     start = head[1] if head is not None else float(x[0])
     end = tail[0] if tail is not None else float(x[-1])
-    flat = sum(b - a for a, b in (r for r in (head, tail) if r is not None))
+    flat = sum(b - a for a, b in runs)
     option = " ".join(
         o for o in (f"--start {start:g}" if head else "", f"--end {end:g}" if tail else "") if o
     )

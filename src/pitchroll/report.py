@@ -187,7 +187,7 @@ def write_report(
 
         fleet = load_fleet(fleet)
     if boundary == "auto":
-        boundary = bnd.DEFAULT_BOUNDARY  # type: ignore[assignment]
+        boundary = bnd.DEFAULT_BOUNDARY
 
     roads: list[RoadReport] = []
     names: set[str] = set()

@@ -692,7 +692,7 @@ def _lift_off_beta(
         inv = 1.0 / (d0 - b * d1)
         forces = np.stack([(e10 - b * e11) * inv, (e20 - b * e21) * inv])
         out[:, lo : lo + step] = _window_min_share(
-            road, forces, firsts[lo : lo + step], static[lo : lo + step]
+            road, forces, firsts[lo : lo + step], static[lo : lo + step]  # type: ignore[arg-type]
         )
     return out
 

@@ -24,7 +24,9 @@ from pitchroll.commands._common import (
 @click.argument("profiles", nargs=-1, required=True, type=click.Path())
 @vehicle_file_option
 @click.option("--out", "out_dir", required=True, type=click.Path(),
-              help="Report folder (created; an earlier report there is replaced).")
+              help="Report folder (created; an earlier report's files there are replaced, "
+              "files others put there are kept; not the working folder or one holding an "
+              "input).")
 @click.option("--speed", "speed_kmh", default="80", show_default=True, help="Speed [km/h].")
 @click.option("--fleet", "fleet_path", default=None, type=click.Path(dir_okay=False),
               help="Fleet TOML file: adds a fleet section per road (docs/fleets.md).")

@@ -41,6 +41,7 @@ exclude_patterns = [
     "**/*.ipynb",
     "gallery/GALLERY_HEADER.rst",
     "api/_others.rst",
+    "_generated",
     "auto_examples/*.py",
     "auto_examples/*.zip",
     "auto_examples/*.ipynb",
@@ -83,6 +84,30 @@ def _write_other_modules() -> None:
 
 
 _write_other_modules()
+
+#: The first analysis of docs/getting-started.md, run at every build so that the page shows
+#: what this version prints (``_generated/first-analyze.txt``).
+FIRST_ANALYZE = ["analyze", "src/pitchroll/data/michalsorel_profile_1.txt",
+                 "--vehicle", "seed-truck-axle", "--model", "quarter", "--speed", "80"]
+
+
+def _write_first_analyze() -> None:
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "pitchroll", *FIRST_ANALYZE], cwd=DOCS.parent,
+                         capture_output=True, text=True, timeout=120, check=False,
+                         env={**os.environ, "COLUMNS": "100"})
+    if run.returncode != 0:
+        raise RuntimeError(f"pitchroll {' '.join(FIRST_ANALYZE)} failed: {run.stderr}")
+    text = run.stderr + run.stdout
+    target = DOCS / "_generated" / "first-analyze.txt"
+    target.parent.mkdir(exist_ok=True)
+    if not target.exists() or target.read_text() != text:
+        target.write_text(text)
+
+
+_write_first_analyze()
 autosummary_generate = ["api/index.rst", "api/_others.rst"]
 autosummary_imported_members = False
 autodoc_default_options = {"member-order": "bysource"}

@@ -260,3 +260,22 @@ def test_demo_lists_the_bundled_profiles() -> None:
 
     code, out, _ = run("demo", "--list")
     assert code == 0 and out.split() == [str(p) for p in bundled_profiles()]
+
+
+def test_library_attributes_follow_the_glossary() -> None:
+    """Result and SweepResult carry the glossary's CSV/attribute names."""
+    from pitchroll.io import read_profile
+    from pitchroll.names import QUANTITIES
+    from pitchroll.spectral import analyze
+    from pitchroll.sweep import run_sweep
+    from pitchroll.vehicle import preset
+
+    road = read_profile(bundled_profile("belgian_block"))
+    res = analyze(road, preset("seed-truck-axle"), "axle", 10 / 3.6)
+    beta = preset("seed-truck-axle").beta
+    sw = run_sweep([road], preset("seed-truck-axle"), "axle", [10 / 3.6], {"beta": [beta]})
+    for obj in (res, sw):
+        for key in ("rdf_std", "force_std", "static_load"):
+            assert hasattr(obj, QUANTITIES[key].column), (type(obj).__name__, key)
+    np.testing.assert_allclose(sw.rdf_std_N_per_s[0, 0, 0], res.rdf_std_N_per_s, rtol=1e-9)
+    assert res.labels == sw.labels == ("left", "right")

@@ -129,6 +129,12 @@ class Result:
                                min(self.footprint_m) if self.footprint_m else 0.0)
 
     @property
+    def rdf_std_N_per_s(self) -> NDArray[np.float64]:
+        """std of dF/dt per contact [N/s] under the glossary's name (``docs/nomenclature.md``;
+        the same array as ``rate_std_N_per_s``)."""
+        return self.rate_std_N_per_s
+
+    @property
     def dlc(self) -> NDArray[np.float64]:
         """Dynamic load coefficient per contact, std(dynamic force) / static load [-]."""
         return self.force_std_N / self.static_load_N

@@ -205,7 +205,8 @@ def write_report(
                 road = _analyze_road(name, profile, car, float(speed_m_s), spacing_m, betas,
                                      spacings, boundary)
             told = list(dict.fromkeys(str(w.message) for w in said))
-            road.notes[:0] = [t for t in told if t not in road.notes]
+            road.notes[:0] = [t for t in told if t not in road.notes  # said once
+                              and not any(step in t for step in road.conditioning)]
             told_all.extend(told)
             roads.append(road)
             bar.update(1)

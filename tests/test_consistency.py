@@ -65,6 +65,17 @@ def test_analyze_and_report_give_the_same_dlc_on_a_course(tmp_path: Path) -> Non
     quarter = stats[stats.model == "quarter"]
     assert quarter.dlc.iloc[0] == pytest.approx(analyzed["dlc"][0], rel=1e-9)
     assert quarter.rdf_std_N_per_s.iloc[0] == pytest.approx(analyzed["rdf_std"][0], rel=1e-9)
+    # and the batch (one file: in this process), its CSV in the glossary's names
+    folder = tmp_path / "in"
+    folder.mkdir()
+    (folder / COURSE.name).write_bytes(COURSE.read_bytes())
+    code, _, err = run("batch", folder, "--model", "quarter", "--speed", "10", "--out",
+                       tmp_path / "batch", "-q")
+    assert code == 0, err
+    rows = pd.read_csv(tmp_path / "batch" / "results.csv")
+    assert list(rows.contact) == ["wheel"]
+    assert rows.dlc.iloc[0] == pytest.approx(analyzed["dlc"][0], rel=1e-9)
+    assert rows.rdf_std_N_per_s.iloc[0] == pytest.approx(analyzed["rdf_std"][0], rel=1e-9)
 
 
 def test_the_window_leaves_the_flat_ends_out_the_same_way_everywhere(tmp_path: Path) -> None:

@@ -107,7 +107,9 @@ def command(
         click.echo(
             f"{summary.n_results} profiles with results, {summary.n_errors} with errors "
             f"({summary.n_done} analysed now, {summary.n_skipped} done before, "
-            f"{summary.elapsed_s:.1f} s) in {summary.outdir}{_where(summary)}",
+            f"{summary.elapsed_s:.1f} s) in {summary.outdir}{_where(summary)}; {model} model"
+            + (f", spacing {spacing:g} m" if spacing is not None else "")
+            + f", {speed * 3.6:g} km/h, boundary {boundary}",
             err=True,
         )
 

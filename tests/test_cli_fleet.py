@@ -201,3 +201,31 @@ def test_report_with_a_fleet_section(profiles: tuple[str, str, str], tmp_path: P
     bad = invoke("report", profiles[0], "--out", str(tmp_path / "r2"), "--fleet",
                  str(tmp_path / "none.toml"))
     assert "none.toml" in one_error(bad) and not (tmp_path / "r2").exists()
+
+
+def test_fleet_on_a_dask_scheduler(profiles: tuple[str, str, str], tmp_path: Path,
+                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    import pandas as pd
+
+    distributed = pytest.importorskip("distributed")
+    monkeypatch.setenv("MPLCONFIGDIR", str(tmp_path / "mpl"))
+    fleet_file = tmp_path / "axle.toml"
+    fleet_file.write_text('[[fleet.vehicle]]\nvehicle = "seed-truck-axle"\nmodel = "axle"\n'
+                          'count = 50\nspeed_kmh = [80.0]\n')
+    here = tmp_path / "here"
+    r = invoke("fleet", profiles[0], profiles[1], "--fleet", str(fleet_file), "--out",
+               str(here))
+    assert r.exit_code == 0, r.output
+    out = tmp_path / "dask"
+    with distributed.LocalCluster(
+        processes=False, n_workers=1, threads_per_worker=1, protocol="tcp://",
+        dashboard_address=None, scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+        silence_logs=50, local_directory=str(tmp_path / "dask-space"),
+    ) as cluster:
+        r = invoke("fleet", profiles[0], profiles[1], "--fleet", str(fleet_file), "--out",
+                   str(out), "--scheduler", cluster.scheduler_address, "--json")
+    assert r.exit_code == 0, r.output
+    assert (out / "road_a" / "map.csv").exists() and (out / "road_b" / "map.png").exists()
+    pd.testing.assert_frame_equal(pd.read_csv(out / "worst_stretches.csv"),
+                                  pd.read_csv(here / "worst_stretches.csv"))
+    assert len(json.loads(r.stdout)["roads"]) == 2

@@ -12,6 +12,7 @@ from pitchroll.commands._common import (
     emit_json,
     handle_errors,
     profile_options,
+    profile_reading,
     read_profile_file,
 )
 
@@ -52,11 +53,15 @@ def footprint_from_context() -> float | None:
 @click.option("--exponent", type=float, default=4.0, show_default=True,
               help="Damage exponent n of the aggregate force [-], > 0.")
 @fleet_options
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="Run the roads as tasks on a running Dask scheduler (tcp://host:port); each "
+              "road's files are written by its task.")
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
 @profile_options
 @handle_errors
 def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: float,
-            boundary: str, workers: int | None, as_json: bool, units: str | None) -> None:
+            boundary: str, workers: int | None, scheduler: str | None, as_json: bool,
+            units: str | None) -> None:
     """Loads of a fleet at every road position of each PROFILE: mean and 95th percentile
     load, aggregate force (sum of (P/P_ref)^n, P_ref = 40 kN, the 80 kN ESAL axle's wheel)
     and its amplification over static loads, hot spots, and a summary.
@@ -79,7 +84,12 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
     fleet = fl.load_fleet(fleet_path)
     roads = [read_profile_file(p, units) for p in profiles]  # all read before any solving
     footprint = footprint_from_context()
-    folders = _folders(out, profiles)
+    folders = _folders(out, profiles, subfolders=scheduler is not None)
+    if scheduler is not None:
+        _on_dask(scheduler, profiles, fleet, out, folders, as_json, exponent=exponent,
+                 boundary=boundary, footprint_m=footprint,
+                 reading={"units": units, **profile_reading()}, workers=workers)
+        return
     results = []
     for road in roads:  # everything computed before anything is written
         run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint,
@@ -113,6 +123,10 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
     if as_json:
         emit_json({"out": str(out), "roads": summaries})
         return
+    _say(summaries)
+
+
+def _say(summaries: list[dict[str, Any]]) -> None:
     for info in summaries:
         rep = info["repeatability"]["mean_correlation"]
         click.echo(
@@ -125,8 +139,8 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
         )
 
 
-def _folders(out: Path, profiles: tuple[str, ...]) -> list[Path]:
-    if len(profiles) == 1:
+def _folders(out: Path, profiles: tuple[str, ...], subfolders: bool = False) -> list[Path]:
+    if len(profiles) == 1 and not subfolders:
         return [out]
     names: dict[str, int] = {}
     folders = []
@@ -135,3 +149,31 @@ def _folders(out: Path, profiles: tuple[str, ...]) -> list[Path]:
         names[stem] = names.get(stem, 0) + 1
         folders.append(out / (stem if names[stem] == 1 else f"{stem}_{names[stem]}"))
     return folders
+
+
+def _on_dask(scheduler: str, profiles: tuple[str, ...], fleet: Any, out: Path,
+             folders: list[Path], as_json: bool, **options: Any) -> None:
+    """The roads as tasks on a Dask scheduler (:func:`pitchroll.fleet.network`), then the
+    ranked worst stretches of all of them."""
+    import json
+
+    from pitchroll import fleet as fl
+    from pitchroll.batch import open_client
+    from pitchroll.export import atomic_path
+
+    out.mkdir(exist_ok=True)
+    with open_client(scheduler=scheduler) as client:
+        summaries, stretches = fl.network(list(profiles), fleet, client=client,
+                                          out_dirs=[str(f) for f in folders], **options)
+    with atomic_path(out / "worst_stretches.csv") as tmp:
+        stretches.to_csv(tmp, index=False, float_format="%.10g")
+    for info in summaries:
+        info.pop("all_hotspots", None)
+    with atomic_path(out / "summary.json") as tmp:
+        tmp.write_text(json.dumps({"roads": summaries,
+                                   "worst_stretches": str(out / "worst_stretches.csv")},
+                                  indent=1, allow_nan=False) + "\n")
+    if as_json:
+        emit_json({"out": str(out), "roads": summaries})
+    else:
+        _say(summaries)

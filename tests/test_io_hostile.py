@@ -123,9 +123,12 @@ def test_memory_error_becomes_one_line(tmp_path: Path, monkeypatch: pytest.Monke
         read_profile(path)
 
 
-def test_too_many_rows_refused(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.mark.parametrize("small", [0, 1 << 20])  # pyarrow, careful parser
+def test_too_many_rows_refused(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                               small: int) -> None:
     import pitchroll.limits as limits
 
+    monkeypatch.setattr(text, "SMALL_FILE_BYTES", small)
     monkeypatch.setattr(limits, "MAX_SAMPLES_PER_TRACK", 100)
     monkeypatch.setattr(text, "MAX_SAMPLES_PER_TRACK", 100)
     path = tmp_path / "long.csv"
@@ -259,6 +262,7 @@ def test_fast_and_careful_paths_agree(tmp_path: Path, name: str,
         used.append("fast" if result is not None else "careful")
         return result
 
+    monkeypatch.setattr(text, "SMALL_FILE_BYTES", 0)  # small files would skip pyarrow
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PitchrollWarning)
         monkeypatch.setattr(text, "_fast_table", spy)
@@ -271,7 +275,10 @@ def test_fast_and_careful_paths_agree(tmp_path: Path, name: str,
                                                             b.metadata)
 
 
-def test_thousands_separator_found_by_both_paths(tmp_path: Path) -> None:
+@pytest.mark.parametrize("small", [0, 1 << 20])
+def test_thousands_separator_found_by_both_paths(tmp_path: Path, small: int,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(text, "SMALL_FILE_BYTES", small)
     path = tmp_path / "t.csv"
     path.write_text("x;z\n" + "".join(f"{i},5;0,{i:03d}\n" for i in range(40)) + "1.000,5;0,1\n")
     with pytest.raises(ProfileError, match=r"t\.csv, line 42: both ','"):
@@ -289,6 +296,7 @@ def test_endless_line_refused(tmp_path: Path) -> None:
 def test_latin1_header_same_on_both_paths(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     path = tmp_path / "latin.csv"
     path.write_bytes("distance;Höhe_mm\n".encode("latin-1") + rows(fmt="{x:g};{z:g}").encode())
+    monkeypatch.setattr(text, "SMALL_FILE_BYTES", 0)
     fast = read_profile(path)
     monkeypatch.setattr(text, "_fast_table", lambda *args, **kwargs: None)
     careful = read_profile(path)

@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pitchroll.errors import PitchrollError
-from pitchroll.io import read_profile
+from pitchroll.io import read_profile, text
 from pitchroll.profile import RoadProfile
 
 DATA = Path(__file__).parent / "data"
@@ -58,18 +58,39 @@ EXTRA = {"euro.csv": _euro(), "kdbi.crg": _kdbi(), "vs.erd": (DATA / "vs_compact
          .read_bytes()}
 
 
-def _check(tmp_path: Path, name: str, content: bytes) -> None:
-    path = tmp_path / name
-    path.write_bytes(content)
+def _read(path: Path) -> RoadProfile | str:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # warnings are allowed answers
         try:
             result = read_profile(path)
         except PitchrollError as exc:
             assert "\n" not in str(exc), str(exc)
-            return
+            return str(exc)
     assert isinstance(result, RoadProfile)
     assert np.all(np.isfinite(result.elevation_m))
+    return result
+
+
+def _check(tmp_path: Path, name: str, content: bytes) -> None:
+    """Read the bytes; text files twice, through the careful parser (small files) and
+    through pyarrow, which must agree: the same profile, or both an error."""
+    path = tmp_path / name
+    path.write_bytes(content)
+    first = _read(path)
+    if path.suffix not in (".csv", ".txt"):
+        return
+    saved = text.SMALL_FILE_BYTES
+    text.SMALL_FILE_BYTES = -1
+    try:
+        second = _read(path)
+    finally:
+        text.SMALL_FILE_BYTES = saved
+    if isinstance(first, str) or isinstance(second, str):
+        assert isinstance(first, str) and isinstance(second, str), (first, second)
+    else:
+        np.testing.assert_array_equal(first.elevation_m, second.elevation_m)
+        assert (first.dx_m, first.x0_m, first.track_names) == (
+            second.dx_m, second.x0_m, second.track_names)
 
 
 def test_seeds_are_valid(tmp_path: Path) -> None:

@@ -15,7 +15,8 @@ through pyarrow's typed CSV reader in blocks into one preallocated float64 table
 block pyarrow cannot take (a bad field, a ragged row, a thousands separator ...) sends the
 whole file to the careful line-by-line parser, which reports exactly what and where; both
 paths apply the same rules (ASCII decimal numbers only: ``0_0.05`` or non-ASCII digits are
-not numbers).
+not numbers). Files of at most :data:`SMALL_FILE_BYTES` take the careful parser directly
+(faster than importing pyarrow).
 """
 
 from __future__ import annotations
@@ -47,6 +48,9 @@ BLOCK_BYTES = 1 << 20
 #: pyarrow's CSV block [bytes]: its working set grows with it (~45 MiB at 1 MiB, ~20 MiB
 #: at 128 KiB, measured with benchmarks/bench_memory.py); 256 KiB keeps most of the speed.
 PYARROW_BLOCK_BYTES = 1 << 18
+#: Files up to this size go straight to the line-by-line parser [bytes]: a few thousand rows
+#: parse in milliseconds there, less than importing pyarrow takes (~0.15 s).
+SMALL_FILE_BYTES = 256 * 1024
 #: Longest line accepted [characters]: a profile row is a few dozen.
 MAX_LINE_CHARS = 1 << 16
 _NEWLINE = re.compile(rb"\r\n|\r|\n")
@@ -98,7 +102,7 @@ def read_text(
         ncol = len(_split(_data_part(lines[first_data]), delimiter))
         if delimiter == ";":
             decimal_comma = _has_decimal_comma(p, start)
-        if ncol in (2, 3):
+        if ncol in (2, 3) and size > SMALL_FILE_BYTES:
             avg = max(1.0, (offsets[-1] - offsets[first_data]) / max(1, len(lines) - first_data))
             tail = _tail(p, size)
             per_row = max(1.0, len(tail) / max(1, tail.count(b"\n") or tail.count(b"\r")))
@@ -186,8 +190,8 @@ def _layout(lines: list[str]) -> tuple[list[str] | None, int | None, str | None]
         if not stripped or stripped.startswith("#"):
             continue
         tokens = [t for t in _SPLIT.split(_data_part(stripped)) if t]
-        if not tokens:
-            continue
+        if not _data_part(stripped):
+            continue  # an inline comment alone
         if not _all_numbers(tokens):
             if header_line is None and not tokens[0][:1].isdigit():
                 header_line = stripped

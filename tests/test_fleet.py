@@ -548,3 +548,17 @@ def test_wim_a_wheel_off_the_road_weighs_nothing() -> None:
     ps = base.static_load_N
     expected = (0.0 + 1.2 * ps[1]) / ps.sum() - 1  # the left wheel weighs 0, not -0.5 P_s
     assert a.per_type["fleet"]["gvw_error"]["mean"] == pytest.approx(expected, rel=1e-12)
+
+
+def test_pitch_plane_vehicle_loads_its_wheel_path_like_the_3d_one(smooth_road: RoadProfile
+                                                                  ) -> None:
+    planar = _whole("vbi2d-2a3")
+    spatial = _whole("vbi2d-2a3-3d")
+    same = RoadProfile(np.vstack([smooth_road.elevation_m[0]] * 2), DX, source="same tracks")
+    a = fleet.fleet_map(run(same, [(planar, "vehicle", None, 80.0, 1.0)]))
+    b = fleet.fleet_map(run(same, [(spatial, "vehicle", None, 80.0, 1.0)]))
+    assert a.wheel_paths == (1,) and b.wheel_paths == (1, 2)
+    # issue 10: a 3-D vehicle on identical tracks is its pitch-plane model with the two sides
+    # of each axle summed; so each of its wheel paths carries half the planar contact
+    np.testing.assert_allclose(a.mean_load_N[0], b.mean_load_N[0], rtol=1e-9)
+    np.testing.assert_allclose(a.aggregate[0], b.aggregate[0], rtol=1e-9)

@@ -17,7 +17,10 @@ Loads on the road (F1)
         P_w(x) = P_s,w + F_w(x + a_w)                                            (F1)
 
     with P_s,w its static load and F_w the dynamic force history (compression
-    positive) indexed by the station of contact 1. On the ``periodic`` and ``closed``
+    positive) indexed by the station of contact 1. A pitch-plane whole vehicle's contact
+    is a whole axle (both sides on the first track): its wheel path carries half of it
+    (:func:`wheel_path_share`), as each wheel of the same vehicle in 3-D on identical
+    tracks does. On the ``periodic`` and ``closed``
     boundaries the road is a loop of n dx and stations wrap: a shift by a whole number
     of samples is an exact index roll; any other shift is the exact band-limited shift
     of the periodic history, F_w(x + a) = IDFT[F_k exp(i kappa_k a)] (the solver's
@@ -691,6 +694,17 @@ def contact_geometry(result: Result) -> tuple[tuple[float, ...], tuple[int, ...]
     return offsets, tracks
 
 
+def wheel_path_share(result: Result) -> float:
+    """Share of a contact's load that its wheel path carries [-]: 1/2 for a pitch-plane whole
+    vehicle (``wheel_paths = 1``: each contact is a whole axle, both sides on the first
+    track), else 1 (a wheel of a 3-D vehicle, or a contact of the two-contact models, which
+    the seed paper and :mod:`pitchroll.damage` take as one wheel)."""
+    if result.model != "vehicle":
+        return 1.0
+    description = getattr(result.vehicle, "description", result.vehicle)
+    return 0.5 if getattr(description, "wheel_paths", 2) == 1 else 1.0
+
+
 def _shift_periodic(history: FArray, shift_m: float, dx_m: float) -> FArray:
     """F(x + shift) on a loop of len(history) samples: a roll for whole samples, else the
     exact band-limited shift of the Fourier series (module docstring, (F1))."""
@@ -729,8 +743,9 @@ def wheel_loads(result: Result, origin_m: float | None = None) -> WheelLoads:
     offsets, tracks = contact_geometry(result)
     x = np.asarray(result.distance_m, dtype=float)
     dx = float(result.dx_m) if np.isfinite(result.dx_m) else float(x[1] - x[0])
-    force = np.asarray(result.force_N, dtype=float)
-    static = np.asarray(result.static_load_N, dtype=float)
+    share = wheel_path_share(result)
+    force = share * np.asarray(result.force_N, dtype=float)
+    static = share * np.asarray(result.static_load_N, dtype=float)
     periodic = result.boundary in ("periodic", "closed")
     if origin_m is not None:
         x0 = float(origin_m)

@@ -478,6 +478,11 @@ def test_scheduler_timeout_is_honoured(tmp_path: Path, profiles: Path,
             "within 1.5 s"], kind
         assert elapsed < 1.5 + 6.0, (kind, elapsed)  # interpreter and imports ~2-3 s here
         assert not (tmp_path / "out").exists()
+    cmd = [sys.executable, "-c", "from pitchroll.cli import main; main()", "batch",
+           str(profiles), *OPTIONS, "--out", str(tmp_path / "out"), "--scheduler", "garbage"]
+    run = subprocess.run(cmd, capture_output=True, timeout=60, text=True)
+    assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1, run.stderr
+    assert "bad address" in run.stderr and not (tmp_path / "out").exists()
 
 
 def _start_cluster(scratch: Path, log: Any,

@@ -92,6 +92,9 @@ def bench(profile, fl: fleet.Fleet, what: str) -> None:  # type: ignore[no-untyp
                 fleet.solve_case(profile, e, c)
         t_solve = time.perf_counter() - t0
         t0 = time.perf_counter()
+        fleet.run_fleet(profile, fl, workers=1)
+        t_run1 = time.perf_counter() - t0
+        t0 = time.perf_counter()
         run = fleet.run_fleet(profile, fl)
         t_run = time.perf_counter() - t0
     t0 = time.perf_counter()
@@ -102,6 +105,7 @@ def bench(profile, fl: fleet.Fleet, what: str) -> None:  # type: ignore[no-untyp
     t_wim = time.perf_counter() - t0
     total = t_run + t_map
     print(f"  solve (20 analyze, serial)    {t_solve:7.2f} s   1.00x")
+    print(f"  run_fleet (1 thread + F1 map) {t_run1:7.2f} s   {t_run1 / t_solve:5.2f}x")
     print(f"  run_fleet (threads + F1 map)  {t_run:7.2f} s   {t_run / t_solve:5.2f}x")
     print(f"  fleet_map (stats, hot spots)  {t_map:7.2f} s   {t_map / t_solve:5.2f}x")
     print(f"  wim at X +- 100 m             {t_wim:7.2f} s   {t_wim / t_solve:5.2f}x")

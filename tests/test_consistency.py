@@ -290,3 +290,20 @@ def test_library_attributes_follow_the_glossary() -> None:
             assert hasattr(obj, QUANTITIES[key].column), (type(obj).__name__, key)
     np.testing.assert_allclose(sw.rdf_std_N_per_s[0, 0, 0], res.rdf_std_N_per_s, rtol=1e-9)
     assert res.labels == sw.labels == ("left", "right")
+
+
+@pytest.mark.parametrize(
+    ("window", "needle"),
+    [
+        (["--start", "2000"], "lies outside the record (478-1022 m)"),
+        (["--start", "600", "--end", "500"], "--end 500 m must lie after --start 600 m"),
+        (["--start", "500", "--end", "501"], "at least 16 are needed"),
+        (["--start", "abc"], "--start"),
+    ],
+)
+def test_bad_windows_are_one_line_in_every_reader(window: list[str], needle: str) -> None:
+    for name in ("analyze", "iri", "roughness", "damage"):
+        extra = ["--model", "quarter", "--speed", "80"] if name in ("analyze", "damage") else []
+        code, out, err = run(name, MEASURED, *extra, *window)
+        lines = [ln for ln in err.splitlines() if ln.startswith("pitchroll: error:")]
+        assert code == 2 and len(lines) == 1 and needle in lines[0], (name, err)

@@ -56,11 +56,11 @@ def window(profile: RoadProfile, start_m: float | None, end_m: float | None) -> 
         if value is not None and not math.isfinite(value):
             raise ProfileError(f"{profile.source}: {name} must be a finite number of m, "
                                f"got {value!r}")
-    if hi <= lo:
-        raise ProfileError(f"{profile.source}: --end {hi:g} m must lie after --start {lo:g} m")
-    if hi < x[0] or lo > x[-1]:
+    if (start_m is not None and lo > x[-1]) or (end_m is not None and hi < x[0]):
         raise ProfileError(f"{profile.source}: window {lo:g}-{hi:g} m lies outside the record "
                            f"({x[0]:g}-{x[-1]:g} m)")
+    if hi <= lo:
+        raise ProfileError(f"{profile.source}: --end {hi:g} m must lie after --start {lo:g} m")
     return profile.slice(lo, hi)
 
 

@@ -35,7 +35,7 @@ for model in ("quarter", "axle"):
             road = RoadProfile(fine.elevation_m[:, ::k], 0.0125 * k,
                                track_names=fine.track_names, source=f"every {k}th sample")
             r = analyze(road, truck, model, SPEED_M_S, footprint_m=footprint, histories=False)
-            rows.append((float(r.dlc[0]), float(r.rate_std_N_per_s[0])))
+            rows.append((float(r.dlc[0]), float(r.rdf_std_N_per_s[0])))
         table[(model, footprint)] = rows
 print("model    footprint  " + "  ".join(f"dx {dx:g} m" for dx in dxs))
 for (model, footprint), rows in table.items():

@@ -28,7 +28,7 @@ linear = spectral.analyze(course, truck, "quarter", SPEED_M_S)
 contact = nonlinear.simulate(course, truck, "quarter", SPEED_M_S)
 for name, r in (("linear", linear), ("nonlinear", contact)):
     lift = r.lift_off_fraction
-    print(f"{name:9}: DLC {r.dlc[0]:.3f}, std(dF/dt) {r.rate_std_N_per_s[0]:.3g} N/s, "
+    print(f"{name:9}: DLC {r.dlc[0]:.3f}, std(dF/dt) {r.rdf_std_N_per_s[0]:.3g} N/s, "
           f"wheel off the road {0.0 if lift is None else lift[0]:.1%} of the time")
 
 # %%

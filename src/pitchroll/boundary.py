@@ -265,9 +265,16 @@ def condition(
     elif boundary == "closed":
         # the grade as the line through the end samples: the two ends the crossfade joins
         # then lie at the same level
-        s = (profile.distance_m - profile.x0_m) / profile.length_m
-        detrended = tracks - tracks[:, :1] - (tracks[:, -1:] - tracks[:, :1]) * s[None, :]
+        # (row by row, in place: the working set stays one copy of the tracks)
         n = profile.n_samples
+        s = np.arange(n, dtype=float)
+        s /= n - 1
+        detrended = np.array(tracks, dtype=float)
+        for row in detrended:
+            start, rise = row[0], row[-1] - row[0]
+            row -= start
+            row -= rise * s
+        del s
         want = min(CLOSURE_M, CLOSURE_FRACTION * profile.length_m)
         n_min = max(8, int(round(want / profile.dx_m)))
         loop = _smooth_length_below(n - n_min)  # a fast transform size
@@ -278,7 +285,8 @@ def condition(
                 f"crossfade of {n_fade} samples would be a quarter of the record or more); "
                 "use --boundary periodic"
             )
-        tracks = crossfade_loop(detrended, n_fade)
+        tracks = crossfade_loop(detrended, n_fade, in_place=True)
+        del detrended
         steps.append("grade removed (line through the first and last samples per track)")
         steps.append(
             f"closed into a loop of {loop} samples: the last {n_fade} samples "
@@ -342,7 +350,9 @@ def _smooth_length_below(n: int) -> int:
     return best
 
 
-def crossfade_loop(tracks: NDArray[np.float64], n_fade: int) -> NDArray[np.float64]:
+def crossfade_loop(
+    tracks: NDArray[np.float64], n_fade: int, in_place: bool = False
+) -> NDArray[np.float64]:
     """Close tracks into a loop of ``n - n_fade`` samples: the last `n_fade` samples fade out
     (cos) onto the first `n_fade`, which fade in (sin).
 
@@ -350,12 +360,13 @@ def crossfade_loop(tracks: NDArray[np.float64], n_fade: int) -> NDArray[np.float
     ``sin(theta_i) z[i] + cos(theta_i) z[n - n_fade + i]``; the loop's end (z[n - n_fade - 1])
     runs on into its start (about z[n - n_fade]) and its stretch's end (about z[n_fade - 1])
     into z[n_fade], so it is continuous, and sin^2 + cos^2 = 1 keeps the variance of
-    uncorrelated stretches.
+    uncorrelated stretches. With `in_place` the loop is a view of `tracks`, overwritten.
     """
     n = tracks.shape[1]
     theta = 0.5 * np.pi * (np.arange(n_fade) + 0.5) / n_fade
-    loop = tracks[:, : n - n_fade].copy()
-    loop[:, :n_fade] = np.sin(theta) * tracks[:, :n_fade] + np.cos(theta) * tracks[:, n - n_fade :]
+    faded = np.sin(theta) * tracks[:, :n_fade] + np.cos(theta) * tracks[:, n - n_fade :]
+    loop = tracks[:, : n - n_fade] if in_place else tracks[:, : n - n_fade].copy()
+    loop[:, :n_fade] = faded
     return loop
 
 

@@ -93,6 +93,11 @@ def road_spectrum(setup: bnd.Setup, pad_samples: int = 0) -> RoadSpectrum:
     return RoadSpectrum(setup=setup, spectra=spectra, kappa_rad_per_m=kappa, n_fft=n_fft)
 
 
+#: Frequencies per block when one parameter set is solved (bounds the working set of the
+#: response formulas to a few arrays of this length, whatever the profile's length).
+FREQUENCY_BLOCK = 1 << 15
+
+
 def force_spectra(
     road: RoadSpectrum,
     params: ModelParameters,
@@ -113,9 +118,28 @@ def force_spectra(
 
     Returns
     -------
-    ndarray, shape ``(n_contacts, *broadcast(P, n_freq))``, complex
-        Force spectrum per contact [N] (rfft convention).
+    ndarray, shape (n_contacts, *broadcast(P, n_freq)), complex
+        Force spectrum per contact [N] (rfft convention). One parameter set (0-d
+        parameters) is solved in blocks of :data:`FREQUENCY_BLOCK` frequencies, so that
+        the working set stays a small multiple of the profile's samples.
     """
+    n_freq = road.kappa_rad_per_m.size
+    if np.ndim(params.sprung_mass) == 0 and n_freq > FREQUENCY_BLOCK:
+        n_contacts = 1 if road.setup.model == "quarter" else 2
+        out = np.empty((n_contacts, n_freq), dtype=complex)
+        for lo in range(0, n_freq, FREQUENCY_BLOCK):
+            part = slice(lo, min(lo + FREQUENCY_BLOCK, n_freq))
+            sub = RoadSpectrum(setup=road.setup, spectra=road.spectra[:, part],
+                               kappa_rad_per_m=road.kappa_rad_per_m[part], n_fft=road.n_fft)
+            out[:, part] = _force_spectra(sub, params, speed_m_s, spacing_m)
+        return out
+    return _force_spectra(road, params, speed_m_s, spacing_m)
+
+
+def _force_spectra(
+    road: RoadSpectrum, params: ModelParameters, speed_m_s: float, spacing_m: float | None
+) -> CArray:
+    """:func:`force_spectra` in one piece."""
     model = road.setup.model
     kappa = road.kappa_rad_per_m
     omega = kappa * speed_m_s
@@ -185,16 +209,17 @@ def statistics(
     force_N, rate_N_per_s : ndarray or None, shape (..., n_window)
     """
     omega = road.kappa_rad_per_m * speed_m_s
-    rate = forces * (1j * omega)
     if road.setup.periodic and not histories:
         n = road.n_fft
         w = np.full(omega.shape, 2.0)
         w[0] = 0.0  # the mean is not part of the standard deviation
         if n % 2 == 0:
             w[-1] = 0.0
-        f_std = np.sqrt(np.sum(w * np.abs(forces) ** 2, axis=-1)) / n
-        r_std = np.sqrt(np.sum(w * np.abs(rate) ** 2, axis=-1)) / n
+        power = forces.real**2 + forces.imag**2  # |F_k|^2; |i omega F_k|^2 = omega^2 |F_k|^2
+        f_std = np.sqrt(power @ w) / n
+        r_std = np.sqrt(power @ (w * omega**2)) / n
         return f_std, r_std, None, None
+    rate = forces * (1j * omega)
     f_hist = np.fft.irfft(forces, n=road.n_fft, axis=-1)[..., : road.n_data]
     r_hist = np.fft.irfft(rate, n=road.n_fft, axis=-1)[..., : road.n_data]
     start = int(first_sample)
@@ -263,13 +288,16 @@ def analyze(
     f_std, r_std, f_hist, r_hist = statistics(
         road, forces, speed_m_s, st.first_sample, histories=histories
     )
-    if f_hist is None:  # the lift-off check needs the force over the window
-        check = np.fft.irfft(forces, n=road.n_fft, axis=-1)[..., : road.n_data]
-        check = check[..., st.first_sample:]
-    else:
-        check = f_hist
+    lift = None
+    if f_hist is None:  # the lift-off check needs the force over the window, contact by contact
+        static = np.asarray(vehicle.static_loads(st.model), dtype=float)  # type: ignore[arg-type]
+        lift = np.empty(static.size)
+        for c in range(static.size):
+            window = np.fft.irfft(forces[c], n=road.n_fft)[st.first_sample : road.n_data]
+            window += static[c]
+            lift[c] = np.count_nonzero(window <= 0.0) / window.size
     return make_result("spectral", st, vehicle, speed_m_s, f_std, r_std, f_hist, r_hist,
-                       profile.history, check_force_N=check)
+                       profile.history, lift_off_fraction=lift, lift_off_checked=True)
 
 
 def with_footprint(vehicle: Vehicle, footprint_m: float | None) -> Vehicle:
@@ -295,6 +323,7 @@ def make_result(
     *,
     check_force_N: NDArray[np.float64] | None = None,
     lift_off_fraction: NDArray[np.float64] | None = None,
+    lift_off_checked: bool = False,
     warn: bool = True,
 ) -> Result:
     """Assemble a :class:`Result` (shared by every solver of the two-contact models).
@@ -324,6 +353,8 @@ def make_result(
     force_for_check = check_force_N if check_force_N is not None else f_hist
     if lift_off_fraction is None and force_for_check is not None:
         lift_off_fraction = tire.lift_off_fraction(static, force_for_check)
+        lift_off_checked = True
+    if lift_off_checked and lift_off_fraction is not None:
         if np.any(lift_off_fraction > 0):
             labels = CONTACT_LABELS[st.model]
             shares = ", ".join(f"{label} {share:.2%}" for label, share

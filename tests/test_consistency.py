@@ -307,3 +307,19 @@ def test_bad_windows_are_one_line_in_every_reader(window: list[str], needle: str
         code, out, err = run(name, MEASURED, *extra, *window)
         lines = [ln for ln in err.splitlines() if ln.startswith("pitchroll: error:")]
         assert code == 2 and len(lines) == 1 and needle in lines[0], (name, err)
+
+
+def test_beta_is_not_reported_where_it_cannot_matter() -> None:
+    """The quarter car: no beta in analyze's, damage's or sweep's JSON nor in the tables."""
+    base = [MEASURED, "--model", "quarter", "--speed", "80", "--spikes", "keep"]
+    code, out, _ = run("analyze", *base, "--json")
+    assert code == 0 and json.loads(out)["beta"] is None
+    code, out, _ = run("damage", *base, "--json")
+    assert code == 0 and json.loads(out)["loaded"]["beta"] is None
+    code, out, _ = run("sweep", *base, "--json", "-q")
+    assert code == 0 and json.loads(out)["points"][0]["beta"] is None
+    for name in ("analyze", "damage"):
+        code, out, _ = run(name, *base)
+        assert code == 0 and "beta" not in out, (name, out)
+    code, out, _ = run("analyze", MEASURED, "--model", "bicycle", "--speed", "80", "--json")
+    assert json.loads(out)["beta"] == pytest.approx(1 / 12)

@@ -167,7 +167,9 @@ class Result:
             "speed_m_s": self.speed_m_s,
             "spacing_m": self.spacing_m,
             "alpha": getattr(vehicle, "alpha", None) if self.model != "vehicle" else None,
-            "beta": getattr(vehicle, "beta", None) if self.model != "vehicle" else None,
+            # None where it cannot matter (the quarter car has no rotation)
+            "beta": (getattr(vehicle, "beta", None)
+                     if self.model not in ("vehicle", "quarter") else None),
             "vehicle": vehicle.to_dict(),
             "contacts": list(self.labels),
             "footprint_m": list(self.footprint_m),
@@ -215,8 +217,9 @@ class Result:
         if self.model == "vehicle":
             vehicle_line = f"vehicle   {getattr(self.vehicle, 'name', 'vehicle')}"
         else:
-            vehicle_line = (f"vehicle   {self.vehicle.name}: alpha {self.vehicle.alpha:g}, "
-                            f"beta {self.vehicle.beta:g}")
+            vehicle_line = (f"vehicle   {self.vehicle.name}: alpha {self.vehicle.alpha:g}"
+                            + ("" if self.model == "quarter"
+                               else f", beta {self.vehicle.beta:g}"))
         foot = ", ".join(f"{f:g}" for f in dict.fromkeys(self.footprint_m)) or "0"
         band = ""
         if np.isfinite(self.dx_m):

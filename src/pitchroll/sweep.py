@@ -202,7 +202,8 @@ class SweepResult:
             point: dict[str, Any] = {
                 "profile": self.profiles[index[0]],
                 "speed_kmh": self.speeds_m_s[index[1]] * 3.6,
-                "beta": values.get("beta", self.vehicle.beta),
+                "beta": (None if self.model == "quarter"
+                         else values.get("beta", self.vehicle.beta)),
                 "alpha": values.get("alpha", self.vehicle.alpha),
                 "spacing": values.get("spacing_m"),
             }

@@ -175,3 +175,22 @@ def test_cli_bad_input(tmp_path: Path, args: list[str], needle: str) -> None:
     assert len([ln for ln in err.splitlines() if ln.strip()]) <= 3
     assert needle in err and "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["road.csv"]
+
+
+def test_cli_nothing_written_when_the_figure_cannot_be_drawn(tmp_path: Path) -> None:
+    """A single point has no axis to plot along: refused before --out is written."""
+    path = road_file(tmp_path)
+    code, out, err = invoke(["sweep", str(path), "--model", "axle", "--speed", "80",
+                             "--out", str(tmp_path / "s.nc"), "--plot", str(tmp_path / "s.png"),
+                             "-q"])
+    assert code == 2 and "nothing was swept" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["road.csv"]
+
+
+def test_cli_out_prints_one_summary_line(tmp_path: Path) -> None:
+    path = road_file(tmp_path)
+    code, out, err = invoke(["sweep", str(path), "--model", "axle", "--speed", "80",
+                             "--beta", "0:0.25:50", "--out", str(tmp_path / "s.csv"), "-q"])
+    assert code == 0, err
+    assert len(out.strip().splitlines()) == 1 and "100 points" not in out
+    assert out.startswith(f"wrote {tmp_path / 's.csv'}: 50 points x 2 contacts (left, right)")

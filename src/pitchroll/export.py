@@ -439,7 +439,8 @@ def _write_listed(folder: Path, files: Sequence[str], kind: str) -> None:
 
 
 def write_histories_csv(result: Result, path: str | Path) -> None:
-    """Force and rate histories per contact, columns with units (``force_1_N`` ...)."""
+    """Force and rate histories per contact, columns with units and contact labels
+    (``force_left_N``, ``rate_left_N_per_s`` ...; :func:`pitchroll.names.contact_column`)."""
     if result.distance_m is None or result.force_N is None or result.rate_N_per_s is None:
         raise OptionError("the result holds no force histories (computed with histories=False)")
     from pitchroll.names import contact_column

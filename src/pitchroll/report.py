@@ -42,6 +42,7 @@ from pitchroll.export import (
     check_outputs,
     make_temporary_folder,
     publish_folder,
+    renamed_error,
 )
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
@@ -216,9 +217,12 @@ def write_report(
             _write_all(tmp, roads, car, float(speed_m_s), spacing_m, betas, boundary, title,
                        fleet)
             bar.update(1)
-        except BaseException:
+        except BaseException as exc:
             shutil.rmtree(tmp, ignore_errors=True)
-            raise
+            renamed = renamed_error(exc, tmp, target)  # name the user's folder, not ours
+            if renamed is exc:
+                raise
+            raise renamed from None
     finally:
         bar.close()
     publish_folder(tmp, target, kind="report")

@@ -718,3 +718,52 @@ def test_folder_with_an_undecodable_name_from_before_still_consolidates(
     names = set(pd.read_csv(out / "results.csv")["profile"])
     assert f"{tmp_path}/gone\\xff.csv" in names
     assert set(pd.read_parquet(out / "results.parquet")["profile"]) == names
+
+
+def test_any_part_or_run_file_is_read_or_refused_cleanly(tmp_path_factory: pytest.TempPathFactory,
+                                                         ) -> None:
+    """Random bytes, random JSON and mutations of a valid part: read_parts returns or raises
+    BatchError; check_output_folder returns or raises OptionError; nothing else."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    valid = {"files": ["/a.csv"], "results": [{c: 1.0 for c in batch.RESULT_COLUMNS}
+                                               | {"profile": "/a.csv"}], "errors": []}
+    scalars = st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=8)
+    values = st.recursive(scalars, lambda inner: st.lists(inner, max_size=3)
+                          | st.dictionaries(st.text(max_size=8), inner, max_size=4), max_leaves=8)
+
+    def mutated(draw_value: Any, key: str, field: str | None) -> dict[str, Any]:
+        data = json.loads(json.dumps(valid))
+        if field is None or key != "results":
+            data[key] = draw_value
+        else:
+            data[key][0][field] = draw_value
+        return data
+
+    contents = (st.binary(max_size=200)
+                | values.map(lambda v: json.dumps(v).encode())
+                | st.builds(mutated, values, st.sampled_from(["files", "results", "errors"]),
+                            st.none() | st.sampled_from(list(batch.RESULT_COLUMNS)))
+                .map(lambda d: json.dumps(d).encode()))
+    folder = tmp_path_factory.mktemp("tampered")
+    (folder / batch.PARTS_DIR).mkdir()
+    part = folder / batch.PARTS_DIR / "0001.json"
+
+    @settings(max_examples=150, deadline=None,
+              suppress_health_check=[HealthCheck.function_scoped_fixture])
+    @given(contents)
+    def check(data: bytes) -> None:
+        part.write_bytes(data)
+        try:
+            batch.read_parts(folder)
+        except batch.BatchError as exc:
+            assert str(exc).startswith(f"{part}: not a pitchroll batch part")
+        (folder / batch.RUN_FILE).write_bytes(data)
+        try:
+            batch.check_output_folder(folder, params())
+        except OptionError as exc:
+            assert "run.json is not a pitchroll batch record" in str(exc) or \
+                "other parameters" in str(exc)
+
+    check()

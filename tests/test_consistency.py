@@ -323,3 +323,16 @@ def test_beta_is_not_reported_where_it_cannot_matter() -> None:
         assert code == 0 and "beta" not in out, (name, out)
     code, out, _ = run("analyze", MEASURED, "--model", "bicycle", "--speed", "80", "--json")
     assert json.loads(out)["beta"] == pytest.approx(1 / 12)
+
+
+def test_tables_use_the_glossary_headers() -> None:
+    from pitchroll.names import header
+
+    base = [MEASURED, "--model", "bicycle", "--speed", "80", "--spikes", "keep"]
+    _, analyzed, _ = run("analyze", *base)
+    _, damaged, _ = run("damage", *base)
+    for key in ("static_load", "dlc"):
+        assert header(key) in analyzed and header(key) in damaged, key
+    for key in ("force_std", "rdf_std", "lift_off_fraction"):
+        assert header(key) in analyzed, key
+    assert header("lift_off_fraction") in damaged

@@ -689,16 +689,16 @@ class DamageAssessment:
                else f", beta {self.result.vehicle.beta:.4g}"),
             f"exponent  n = {f.exponent:g}",
             "",
-            f"{'contact':>7}  {'static [N]':>10}  {'DLC [-]':>8}  {'D dyn [-]':>9}  "
-            f"{'D Gauss [-]':>11}  {'lift-off':>8}  {'F95 [N]':>9}  {'max P [N]':>10}  "
+            f"{'contact':>7}  {'static load [N]':>15}  {'DLC [-]':>8}  {'D dyn [-]':>9}  "
+            f"{'D Gauss [-]':>11}  {'lift-off [-]':>12}  {'F95 [N]':>9}  {'max P [N]':>10}  "
             f"{'at [m]':>8}",
         ]
         labels = self.result.labels
         for i in range(f.static_load_N.size):
             lines.append(
-                f"{labels[i]:>7}  {f.static_load_N[i]:>10.1f}  {f.dlc[i]:>8.4f}  "
+                f"{labels[i]:>7}  {f.static_load_N[i]:>15.1f}  {f.dlc[i]:>8.4f}  "
                 f"{f.dynamic[i]:>9.4f}  {f.gaussian[i]:>11.4f}  "
-                f"{100 * f.lift_off_fraction[i]:>7.2f}%  {s.p95_dynamic_load_N[i]:>9.1f}  "
+                f"{f.lift_off_fraction[i]:>12.4f}  {s.p95_dynamic_load_N[i]:>9.1f}  "
                 f"{s.max_load_N[i]:>10.1f}  {s.max_load_at_m[i]:>8.2f}"
             )
         lines.append(

@@ -701,12 +701,14 @@ class DamageAssessment:
                 f"{f.lift_off_fraction[i]:>12.4f}  {s.p95_dynamic_load_N[i]:>9.1f}  "
                 f"{s.max_load_N[i]:>10.1f}  {s.max_load_at_m[i]:>8.2f}"
             )
-        lines.append(
+        lines += [
             "D dyn: power-law damage E[max(0, 1 + F/P_s)^n] of the force history (Eq D1; "
-            "1 = static load); D Gauss: the same for a Gaussian load of this DLC (Eq D2); "
-            "lift-off: share of the window with total load <= 0; F95: 95th percentile of "
-            "the dynamic force F; max P: largest total load and its station"
-        )
+            "1 = the static load alone)",
+            "D Gauss: the same for a Gaussian load of this DLC (Eq D2); lift-off: share of "
+            "the window with total load <= 0",
+            "F95: 95th percentile of the dynamic force F; max P: largest total load, at its "
+            "station",
+        ]
         lines.append("")
         for p, name in enumerate(s.path_names):
             peaks = ", ".join(

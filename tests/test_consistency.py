@@ -223,7 +223,8 @@ def test_every_output_name_is_in_the_glossary(tmp_path: Path) -> None:
         for name, var in ds.data_vars.items():
             assert name in known and var.attrs["units"] == QUANTITIES[str(name)].unit
         assert ds["speed"].attrs["units"] == "km/h"
-        np.testing.assert_allclose(ds["speed"].values, [60.0, 80.0])
+        assert list(ds["speed"].values) == [60.0, 80.0]  # exactly as typed: .sel works
+        assert ds["dlc"].sel(speed=60, contact="front").size == 2
         np.testing.assert_allclose(ds["speed_m_s"].values * 3.6, [60.0, 80.0])
         assert list(ds["contact"].values) == ["front", "rear"]
     table = pd.read_csv(csv)

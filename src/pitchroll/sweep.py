@@ -161,7 +161,9 @@ class SweepResult:
         dims = list(self.dims)
         coords: dict[str, Any] = {
             "profile": list(self.profiles),
-            "speed": ("speed", [s * 3.6 for s in self.speeds_m_s], attrs("speed")),
+            # km/h as the user typed it (60 / 3.6 * 3.6 is 60.00000000000001): .sel(speed=60)
+            "speed": ("speed", [float(f"{s * 3.6:.12g}") for s in self.speeds_m_s],
+                      attrs("speed")),
             "speed_m_s": ("speed", list(self.speeds_m_s), attrs("speed_m_s")),
             "contact": ("contact", list(self.labels), {"long_name": "contact label"}),
         }

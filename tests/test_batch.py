@@ -767,3 +767,19 @@ def test_any_part_or_run_file_is_read_or_refused_cleanly(tmp_path_factory: pytes
                 "other parameters" in str(exc)
 
     check()
+
+
+@pytest.mark.parametrize(
+    ("address", "expected"),
+    [("h:1", "tcp://h:1"), (" TCP://h:1 ", "tcp://h:1"), ("[::1]:8786", "tcp://[::1]:8786"),
+     ("", "missing port"), ("tcp://:8786", "no host"), ("tcp://h:0", "1-65535"),
+     ("tcp://h:99999", "1-65535"), ("tcp://h:\u0661\u0662", "1-65535"),
+     ("tcp://h:1/x", "bad address"), ("inproc://x", "scheme 'inproc'"),
+     ("https://h:8787/status", "a web address"), ("tls://h:1", "needs TLS settings")],
+)
+def test_scheduler_addresses(address: str, expected: str) -> None:
+    if expected.startswith("tcp://"):
+        assert batch.check_scheduler_address(address) == expected
+    else:
+        with pytest.raises(OptionError, match=expected):
+            batch.check_scheduler_address(address)

@@ -768,7 +768,7 @@ def check_scheduler_address(address: str) -> str:
         settings.
     """
     from distributed.comm import parse_address
-    from distributed.comm.addressing import parse_host_port
+    from distributed.comm.addressing import parse_host_port, unparse_host_port
 
     text = str(address).strip()
     option = f"--scheduler {shown(text)!r}"
@@ -786,14 +786,18 @@ def check_scheduler_address(address: str) -> str:
     except (ValueError, TypeError) as exc:
         raise OptionError(f"{option}: bad address ({str(exc).splitlines()[0]}); "
                           "expected tcp://HOST:PORT") from None
-    if not host or port is None or not 0 < int(port) < 65536:
-        raise OptionError(f"{option}: bad address (no port); expected tcp://HOST:PORT")
+    given_port = location.rsplit(":", 1)[-1]
+    if not host:
+        raise OptionError(f"{option}: bad address (no host); expected tcp://HOST:PORT")
+    if not (given_port.isascii() and given_port.isdigit()) or not 0 < int(port) < 65536:
+        raise OptionError(f"{option}: bad address (the port must be a number 1-65535); "
+                          "expected tcp://HOST:PORT")
     if scheme == "tls" and _tls_context() is None:
         raise OptionError(
             f"{option}: tls:// needs TLS settings (distributed.comm.tls.ca-file, "
             ".client.cert, .client.key in the Dask config); none are set"
         )
-    return text if "://" in text else f"tcp://{text}"
+    return f"{scheme}://{unparse_host_port(host, int(port))}"
 
 
 def _tls_context() -> Any:

@@ -337,3 +337,25 @@ def test_tables_use_the_glossary_headers() -> None:
     for key in ("force_std", "rdf_std", "lift_off_fraction"):
         assert header(key) in analyzed, key
     assert header("lift_off_fraction") in damaged
+
+
+def test_progress_only_on_a_terminal_and_never_with_q(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    from pitchroll.commands._common import show_progress
+
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    assert show_progress(False) and not show_progress(True)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)
+    assert not show_progress(False)
+
+
+def test_report_progress_goes_to_stderr(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from pitchroll.report import write_report
+
+    notes: list[str] = []
+    write_report([MEASURED], "seed-truck-axle", tmp_path / "r", progress=True, notes_out=notes,
+                 **FAST_REPORT)  # type: ignore[arg-type]
+    captured = capsys.readouterr()
+    assert "report" in captured.err and "step" in captured.err and captured.out == ""
+    assert any("spike" in n for n in notes)  # the warnings went into the notes, not raised

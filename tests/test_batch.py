@@ -783,3 +783,26 @@ def test_scheduler_addresses(address: str, expected: str) -> None:
     else:
         with pytest.raises(OptionError, match=expected):
             batch.check_scheduler_address(address)
+
+
+def test_a_callers_cluster_may_wait_for_its_workers(tmp_path: Path, profiles: Path) -> None:
+    """With client=, a cluster without workers yet (a batch queue) is waited for, beyond
+    connect_timeout_s; only a lost scheduler stops the batch."""
+    import threading
+
+    from distributed import Client, LocalCluster
+
+    roads = sorted(profiles.glob("*/section_*.csv"))[:4]
+    with LocalCluster(n_workers=0, threads_per_worker=1, dashboard_address=None,
+                      scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+                      local_directory=str(tmp_path / "dask"), silence_logs=50) as cluster, \
+            Client(cluster, set_as_default=False) as client:
+        later = threading.Timer(2.5, cluster.scale, args=(1,))  # the queue lets a job start
+        later.start()
+        try:
+            summary = batch.run_batch(roads, params(), tmp_path / "out", client=client,
+                                      connect_timeout_s=0.5)
+        finally:
+            later.cancel()
+            later.join()
+    assert summary.where == "client" and summary.n_results == 4

@@ -1036,7 +1036,9 @@ def run_batch(
         Called with the running summary after each task's part is written.
     connect_timeout_s : float
         Seconds to wait for `scheduler`, for it to have a worker, and, during the run,
-        for a lost scheduler or a cluster without workers before giving up [s].
+        for a lost scheduler or a cluster without workers before giving up [s]. With
+        `client` only a lost scheduler counts (a caller's cluster may be waiting for its
+        workers in a batch queue).
     in_process : bool, optional
         Analyse in this process instead of on Dask workers. Default: when none of
         `workers`, `scheduler`, `client` is given and at most
@@ -1077,8 +1079,9 @@ def run_batch(
                 _run_here(todo, params, out, files_per_task, progress, on_task_done, summary)
             elif todo:
                 assert client is not None
+                # a caller's cluster may be waiting for its workers (a batch queue)
                 _run(client, todo, params, out, files_per_task, progress, on_task_done,
-                     summary, timeout_s)
+                     summary, timeout_s, watch_workers=where != "client")
         finally:
             summary.n_results, summary.n_errors = out.consolidate()
             summary.elapsed_s = time.perf_counter() - start
@@ -1140,8 +1143,8 @@ def _run_here(
 class _Watchdog:
     """Gives up on a cluster that lost its scheduler, or all its workers, for `timeout_s`."""
 
-    def __init__(self, client: Client, timeout_s: float) -> None:
-        self.client, self.timeout_s = client, timeout_s
+    def __init__(self, client: Client, timeout_s: float, watch_workers: bool = True) -> None:
+        self.client, self.timeout_s, self.watch_workers = client, timeout_s, watch_workers
         self._lost: float | None = None
         self._empty: float | None = None
 
@@ -1159,7 +1162,7 @@ class _Watchdog:
             self._lost = None
         identity = getattr(self.client, "_scheduler_identity", None)  # refreshed every 2 s
         n_workers = identity.get("n_workers") if isinstance(identity, dict) else None
-        if n_workers == 0:
+        if n_workers == 0 and self.watch_workers:
             self._empty = self._empty if self._empty is not None else now
             if now - self._empty > self.timeout_s:
                 raise BatchError(
@@ -1187,13 +1190,14 @@ def _run(
     on_task_done: Callable[[BatchSummary], None] | None,
     summary: BatchSummary,
     timeout_s: float = CONNECT_TIMEOUT_S,
+    watch_workers: bool = True,
 ) -> None:
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
 
     token = f"{os.getpid()}-{time.time_ns()}"
     counter = iter(range(10**12))
-    watchdog = _Watchdog(client, timeout_s)
+    watchdog = _Watchdog(client, timeout_s, watch_workers)
 
     def submit(group: list[str]) -> Any:
         key = f"pitchroll-batch-{token}-{next(counter)}"

@@ -253,7 +253,7 @@ def test_contacts_have_the_same_labels_everywhere(tmp_path: Path) -> None:
         assert [r.split()[0] for r in table_rows] == list(CONTACT_LABELS[model])
     stats, _ = report_tables(tmp_path, block, "--speed", "10")
     for model, rows in stats.groupby("model"):
-        assert tuple(rows.contact_name) == CONTACT_LABELS[str(model)]
+        assert tuple(rows.contact) == CONTACT_LABELS[str(model)]
 
 
 # ----------------------------------------------------------------- the README runs as written

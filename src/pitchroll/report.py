@@ -556,8 +556,7 @@ def _statistics_frame(roads: list[RoadReport]) -> Any:
                     "boundary": res.boundary,
                     "spacing_m": res.spacing_m if res.spacing_m is not None else np.nan,
                     "beta": res.vehicle.beta if model != "quarter" else np.nan,
-                    "contact": i + 1,
-                    "contact_name": label,
+                    "contact": label,  # the glossary's labels, as in every CSV
                     "static_load_N": float(res.static_load_N[i]),
                     "force_std_N": float(res.force_std_N[i]),
                     "dlc": float(res.dlc[i]),
@@ -654,7 +653,7 @@ def _html(
                  f"with spacing l = {spacing:g} m on track 1, quarter car on track 1; "
                  f"alpha = {vehicle.alpha:g}, beta = {vehicle.beta:.4g}. DLC = std(F) / static "
                  "load. <a href=\"statistics.csv\">statistics.csv</a></p>")
-    rows = [[_e(row.road), _e(row.model), _e(row.contact_name), _e(row.boundary),
+    rows = [[_e(row.road), _e(row.model), _e(row.contact), _e(row.boundary),
              _num(row.static_load_N, ".1f"), _num(row.force_std_N, ".1f"),
              _num(row.dlc, ".4f"), _num(row.rdf_std_N_per_s, ".4g")]
             for row in stats_table.itertuples()]

@@ -175,6 +175,7 @@ def test_names_that_are_not_utf8(tmp_path: Path, road: Path) -> None:
         ["sweep", str(odd), *AXLE, "--beta", "0.1", "--out", f"{tmp_path}/s.csv"],
         ["report", str(odd), "--out", f"{tmp_path}/rep"],
         ["batch", str(tmp_path), *AXLE, "--out", f"{tmp_path}/batch"],
+        ["batch", str(road), *AXLE, "--out", os.fsdecode(bytes(tmp_path) + b"/caf\xe9.csv")],
     ):
         one_error(run(args), re.escape("caf\\xe9.csv: the file name is not valid UTF-8"))
     assert sorted(os.listdir(tmp_path)) == sorted([os.fsdecode(b"caf\xe9.csv"), "road.csv"])

@@ -477,6 +477,7 @@ def check_output_folder(path: str | Path, params: BatchParameters) -> None:
         parameters.
     """
     p = Path(path)
+    check_name(p, "--out")
     if p.exists() and not p.is_dir():
         raise OptionError(f"--out {shown(p)}: is a file, not a folder")
     if not p.exists():

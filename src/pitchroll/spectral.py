@@ -290,7 +290,7 @@ def analyze(
     )
     lift = None
     if f_hist is None:  # the lift-off check needs the force over the window, contact by contact
-        static = np.asarray(vehicle.static_loads(st.model), dtype=float)  # type: ignore[arg-type]
+        static = np.asarray(vehicle.static_loads(st.model), dtype=float)  # type: ignore[arg-type,type-var]
         lift = np.empty(static.size)
         for c in range(static.size):
             window = np.fft.irfft(forces[c], n=road.n_fft)[st.first_sample : road.n_data]

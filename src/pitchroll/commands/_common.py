@@ -62,6 +62,9 @@ def handle_errors(func: F) -> F:
         except OSError as exc:
             where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
             fail(f"{where}{exc.strerror or exc}")
+        except MemoryError:
+            fail("out of memory: the input is too large for this machine (see "
+                 "pitchroll.limits for the sizes pitchroll accepts)")
         except KeyboardInterrupt:
             click.echo("pitchroll: interrupted", err=True)
             sys.exit(130)

@@ -241,3 +241,14 @@ def test_a_temporary_file_that_cannot_be_made_is_named_as_the_target(
     with pytest.raises(PermissionError) as info, export.atomic_path(tmp_path / "x.nc"):
         pass
     assert info.value.filename == str(tmp_path / "x.nc")
+
+
+def test_a_link_to_an_earlier_report_is_replaced_by_the_report(tmp_path: Path) -> None:
+    real = tmp_path / "real"
+    _publish(real, {"index.html": "1"})
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    _publish(link, {"index.html": "2"})
+    assert (link / "index.html").read_text() == "2" and not link.is_symlink()
+    assert (real / "index.html").read_text() == "1"  # what the link pointed to is left
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "real"]

@@ -400,7 +400,10 @@ def _swap(tmp: Path, target: Path) -> None:
     except BaseException:
         os.replace(old, target)
         raise
-    shutil.rmtree(old, ignore_errors=True)
+    if old.is_symlink():  # the target was a link to an earlier report: only the link goes
+        old.unlink()
+    else:
+        shutil.rmtree(old, ignore_errors=True)
 
 
 def _replace_own(tmp: Path, target: Path, own: set[str], new: set[str], kind: str) -> None:

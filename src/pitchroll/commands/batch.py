@@ -120,5 +120,5 @@ def _where(summary: object) -> str:
     assert isinstance(summary, batch.BatchSummary)
     if summary.where != "in-process":
         return ""
-    return (f"; analysed in this process (at most {batch.IN_PROCESS_MAX_FILES} files do "
-            "not pay for starting Dask workers; --workers N starts them)")
+    return (f"; analysed in this process (at most {batch.IN_PROCESS_MAX_FILES} files; "
+            "--workers N starts Dask workers)")

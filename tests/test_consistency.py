@@ -252,7 +252,7 @@ def test_contacts_have_the_same_labels_everywhere(tmp_path: Path) -> None:
         table_rows = out.split("contact", 1)[1].splitlines()[1:1 + len(CONTACT_LABELS[model])]
         assert [r.split()[0] for r in table_rows] == list(CONTACT_LABELS[model])
     stats, _ = report_tables(tmp_path, block, "--speed", "10")
-    for model, rows in stats.groupby("model"):
+    for model, rows in stats[stats.solver == "spectral"].groupby("model"):
         assert tuple(rows.contact) == CONTACT_LABELS[str(model)]
 
 

@@ -68,10 +68,20 @@ def test_report_csvs_match_the_numbers(report):
     out, _ = report
     profile = read_profile(bundled_profile("michalsorel_profile_1"))
     vehicle = preset("seed-truck-axle")
-    stats = pd.read_csv(out / "statistics.csv")
+    every = pd.read_csv(out / "statistics.csv")
+    stats = every[every.solver == "spectral"]
     for model, spacing in (("bicycle", 5.0), ("quarter", None)):
         res = analyze(profile, vehicle, model, SPEED, spacing_m=spacing)
         rows = stats[stats.model == model].sort_values("contact")
+        assert np.all(rows.footprint_m == 0.25)
+        assert res.lift_off_fraction is not None
+        np.testing.assert_allclose(rows.lift_off_fraction, res.lift_off_fraction, rtol=1e-9)
+        if np.any(res.lift_off_fraction > 0):  # the nonlinear answer beside it
+            from pitchroll.nonlinear import simulate
+
+            nl = simulate(profile, vehicle, model, SPEED, spacing_m=spacing)
+            rows_nl = every[(every.solver == "nonlinear") & (every.model == model)]
+            np.testing.assert_allclose(rows_nl.sort_values("contact").dlc, nl.dlc, rtol=1e-9)
         np.testing.assert_allclose(rows.dlc, res.dlc, rtol=1e-9)
         np.testing.assert_allclose(rows.rdf_std_N_per_s, res.rate_std_N_per_s, rtol=1e-9)
     rough = pd.read_csv(out / "roughness.csv")

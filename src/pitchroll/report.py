@@ -76,6 +76,7 @@ class RoadReport:
     gd_n0_m3: tuple[float, ...] | None = None
     waviness: tuple[float, ...] | None = None
     results: dict[str, Result] = field(default_factory=dict)
+    nonlinear: dict[str, Result] = field(default_factory=dict)
     beta_sweeps: dict[str, Any] = field(default_factory=dict)
     spacing_sweep: Any = None
     quarter: Any = None
@@ -327,14 +328,15 @@ def _analyze_road(
             spacing_m=spacing if model == "bicycle" else None,
         )
     for model, res in road.results.items():
-        if res.force_N is not None:
-            lift = float(np.mean(res.force_N + res.static_load_N[:, None] < 0.0))
-            if lift > 0:
-                road.notes.append(
-                    f"{model} model: the total load is negative (wheel lift-off) over "
-                    f"{100 * lift:.1f} % of the window; the linear model ignores lift-off, so "
-                    "its DLC (max " f"{float(np.max(res.dlc)):.2f}) overstates the real one"
-                )
+        # where the linear answer lifts off (its warning is in the notes already), the
+        # nonlinear solver's answer goes beside it [issue 9: tires that cannot pull]
+        if res.lift_off_fraction is not None and np.any(res.lift_off_fraction > 0):
+            from pitchroll.nonlinear import simulate
+
+            road.nonlinear[model] = simulate(
+                profile, vehicle, model, speed, boundary=chosen,
+                spacing_m=spacing if model == "bicycle" else None,
+            )
     road.conditioning = list(road.results["quarter"].conditioning)
     road.quarter = run_sweep([profile], vehicle, "quarter", [speed], boundary=chosen)
     for model in models[:-1]:
@@ -548,11 +550,14 @@ def _statistics_frame(roads: list[RoadReport]) -> Any:
 
     rows = []
     for r in roads:
-        for model, res in r.results.items():
+        pairs = [*r.results.items(), *r.nonlinear.items()]
+        for model, res in pairs:
+            lift = res.lift_off_fraction
             for i, label in enumerate(res.labels):
                 rows.append({
                     "road": r.name,
                     "model": model,
+                    "solver": res.solver,
                     "boundary": res.boundary,
                     "spacing_m": res.spacing_m if res.spacing_m is not None else np.nan,
                     "beta": res.vehicle.beta if model != "quarter" else np.nan,
@@ -561,6 +566,10 @@ def _statistics_frame(roads: list[RoadReport]) -> Any:
                     "force_std_N": float(res.force_std_N[i]),
                     "dlc": float(res.dlc[i]),
                     "rdf_std_N_per_s": float(res.rate_std_N_per_s[i]),
+                    "lift_off_fraction": float(lift[i]) if lift is not None else np.nan,
+                    "footprint_m": float(res.footprint_m[i]) if res.footprint_m else np.nan,
+                    "bandwidth_Hz": float(res.bandwidth_hz),
+                    "band_limited": bool(res.band_limited),
                     "window_start_m": res.window_m[0],
                     "window_end_m": res.window_m[1],
                 })
@@ -653,18 +662,53 @@ def _html(
                  f"with spacing l = {spacing:g} m on track 1, quarter car on track 1; "
                  f"alpha = {vehicle.alpha:g}, beta = {vehicle.beta:.4g}. DLC = std(F) / static "
                  "load. <a href=\"statistics.csv\">statistics.csv</a></p>")
+    parts.append("<p>Every tire sees the road through its footprint (a moving average, "
+                 "applied exactly in the wavenumber domain; 0 is the paper's point contact). "
+                 "<i>lift-off</i> is the share of the window in which the total tire force "
+                 "(static + dynamic) is zero or below: for a linear answer that is where the "
+                 "model pulls on the road, and the nonlinear answer (tires that cannot pull) "
+                 "is given beside it. <i>band</i>: the highest frequency the profile excites "
+                 "at this speed, v / (2 dx); a * marks answers underestimated because it lies "
+                 "below 1.5 x the wheel hop.</p>")
+    linear = stats_table[stats_table["solver"] != "nonlinear"]
     rows = [[_e(row.road), _e(row.model), _e(row.contact), _e(row.boundary),
-             _num(row.static_load_N, ".1f"), _num(row.force_std_N, ".1f"),
-             _num(row.dlc, ".4f"), _num(row.rdf_std_N_per_s, ".4g")]
-            for row in stats_table.itertuples()]
-    parts.append(_table(["road", "model", "contact", "boundary",
-                         *(header(k) for k in ("static_load", "force_std", "dlc", "rdf_std"))],
+             _num(row.footprint_m, "g"), _num(row.static_load_N, ".1f"),
+             _num(row.force_std_N, ".1f"), _num(row.dlc, ".4f"),
+             _num(row.rdf_std_N_per_s, ".4g"), _num(row.lift_off_fraction, ".3f"),
+             _num(row.bandwidth_Hz, ".3g") + ("*" if row.band_limited else "")]
+            for row in linear.itertuples()]
+    parts.append(_table(["road", "model", "contact", "boundary", "footprint [m]",
+                         *(header(k) for k in ("static_load", "force_std", "dlc", "rdf_std")),
+                         "lift-off [-]", "band [Hz]"],
                         rows, 4, "statistics"))
+    nonlinear = stats_table[stats_table["solver"] == "nonlinear"]
+    if len(nonlinear):
+        parts.append("<h2>Wheel lift-off: linear and nonlinear side by side</h2>")
+        parts.append("<p>Where the linear answer lifts off, the nonlinear solver (the same "
+                     "model with tires that push but cannot pull, time-domain, compiled) "
+                     "gives the answer to use: DLC and std(dF/dt) of the total force minus "
+                     "the static load, and the share of the time each wheel is off the road."
+                     "</p>")
+        rows = []
+        for row in nonlinear.itertuples():
+            match = linear[(linear["road"] == row.road) & (linear["model"] == row.model)
+                           & (linear["contact"] == row.contact)]
+            lin = match.iloc[0] if len(match) else None
+            rows.append([_e(row.road), _e(row.model), _e(row.contact),
+                         _num(lin.dlc if lin is not None else math.nan, ".4f"),
+                         _num(row.dlc, ".4f"),
+                         _num(lin.lift_off_fraction if lin is not None else math.nan, ".3f"),
+                         _num(row.lift_off_fraction, ".3f"),
+                         _num(lin.rdf_std_N_per_s if lin is not None else math.nan, ".4g"),
+                         _num(row.rdf_std_N_per_s, ".4g")])
+        parts.append(_table(["road", "model", "contact", "DLC linear [-]",
+                             "DLC nonlinear [-]", "lift-off linear [-]",
+                             "off the road, nonlinear [-]", "std dF/dt linear [N/s]",
+                             "std dF/dt nonlinear [N/s]"], rows, 3, "lift-off"))
 
     parts.append("<h2>Parameters</h2>")
-    units = {"sprung_mass": "kg", "unsprung_mass": "kg", "suspension_stiffness": "N/m",
-             "suspension_damping": "N s/m", "tire_stiffness": "N/m", "tire_damping": "N s/m",
-             "alpha": "-", "beta": "-"}
+    from pitchroll.vehicle import FIELD_UNITS as units
+
     rows = []
     for key, unit in units.items():
         value = getattr(vehicle, key)

@@ -391,3 +391,42 @@ def test_whole_vehicle_lifts_off_without_tension(rough_road) -> None:  # type: i
     assert abs(total.sum(axis=0).mean() / n.static_load_N.sum() - 1) < 1e-4
     lifted = n.lift_off_fraction > 0.05
     assert np.all(n.dlc[lifted] < 0.98 * linear.dlc[lifted])  # measured 0.90-0.95
+
+
+def test_cli_analyze_solver_nonlinear(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """``pitchroll analyze --solver nonlinear``: the library's answer in the JSON, with
+    lift_off_fraction per contact and no linear lift-off notice; histories written."""
+    import json
+
+    from click.testing import CliRunner
+
+    from pitchroll.cli import main
+    from pitchroll.io import write_profile
+
+    road = synthesize(2**12 * 0.05, 0.05, iso_class="D", coherence="isotropic", seed=3,
+                      band_cycles_per_m=(0.01, 3.0))
+    path = tmp_path / "rough.csv"
+    write_profile(road, path)
+    hist = tmp_path / "hist.csv"
+    res = CliRunner().invoke(main, ["analyze", str(path), "--vehicle", "seed-truck-axle",
+                                    "--model", "axle", "--speed", "80", "--solver",
+                                    "nonlinear", "--json", "--histories", str(hist)])
+    assert res.exit_code == 0, res.stderr
+    assert "--solver nonlinear" not in res.stderr  # the linear solvers' notice
+    data = json.loads(res.stdout)
+    assert data["solver"] == "nonlinear"
+    from pitchroll.io import read_profile
+
+    lib = nl.simulate(read_profile(path), TRUCK, "axle", V)
+    np.testing.assert_allclose(data["dlc"], lib.dlc, rtol=1e-12)
+    np.testing.assert_allclose(data["lift_off_fraction"], lib.lift_off_fraction, rtol=0)
+    assert min(data["lift_off_fraction"]) > 0.1
+    assert hist.exists()
+    assert data["footprint_m"] == [0.25, 0.25]
+    point = CliRunner().invoke(main, ["analyze", str(path), "--model", "axle", "--speed", "80",
+                                      "--solver", "nonlinear", "--footprint", "0", "--json"])
+    assert point.exit_code == 0, point.stderr
+    assert json.loads(point.stdout)["footprint_m"] == [0.0, 0.0]
+    bad = CliRunner().invoke(main, ["analyze", str(path), "--solver", "nonlinear",
+                                    "--model", "axle", "--speed", "80", "--beta", "0"])
+    assert bad.exit_code == 2 and "beta > 0" in bad.stderr

@@ -27,7 +27,7 @@ from pitchroll.commands._common import (
 @click.option("--lead-in", "lead_in_m", type=float, default=None, help="Lead-in excluded [m].")
 @click.option(
     "--solver",
-    type=click.Choice(["spectral", "time-domain"]),
+    type=click.Choice(["spectral", "time-domain", "nonlinear"]),
     default="spectral",
     show_default=True,
 )
@@ -73,6 +73,10 @@ def command(
         from pitchroll.spectral import analyze
 
         result = analyze(road, vehicle, model, speed, **kwargs)
+    elif solver == "nonlinear":  # wheel lift-off: tires that cannot pull
+        from pitchroll.nonlinear import simulate as simulate_nonlinear
+
+        result = simulate_nonlinear(road, vehicle, model, speed, **kwargs)
     else:
         from pitchroll.timedomain import simulate
 

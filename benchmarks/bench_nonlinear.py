@@ -87,8 +87,8 @@ def solve_ivp_forces(system, road, n_run, dx, speed, method, rtol):  # type: ign
     up = 2 * road.substeps
     n_fine = n_run * up + 2 * up
     t_fine = dx / speed / up * np.arange(n_fine)
-    z_spline = CubicSpline(t_fine, road.z_m[:n_fine])
-    zd_spline = CubicSpline(t_fine, road.dz_m_per_s[:n_fine])
+    z_spline = CubicSpline(t_fine, road.z_m[:, :n_fine], axis=1)
+    zd_spline = CubicSpline(t_fine, road.dz_m_per_s[:, :n_fine], axis=1)
     M, C, K, G = system.mass, system.damping, system.stiffness, system.contact_matrix
     kt, ct, W = system.tire_stiffness, system.tire_damping, system.static_load_N
     Minv = np.linalg.inv(M)

@@ -87,14 +87,14 @@ def test_inputs_are_the_footprint_filtered_tracks() -> None:
     assert np.allclose(got.samples[2], np.roll(got.samples[0], 40), atol=1e-14)
     # the sub-grid is the band-limited interpolant: its derivative matches 4th-order
     # central differences on the sub-grid
-    fine = got.z_m[:, 0]
+    fine = got.z_m[0]
     h = road.dx_m / V / 4
 
     def shift(k: int) -> np.ndarray:
         return np.roll(fine, -k)
 
     fd = (8 * (shift(1) - shift(-1)) - (shift(2) - shift(-2))) / (12 * h)
-    assert np.max(np.abs(fd - got.dz_m_per_s[:, 0])) < 1e-3 * np.max(np.abs(fd))
+    assert np.max(np.abs(fd - got.dz_m_per_s[0])) < 1e-3 * np.max(np.abs(fd))
 
 
 def test_converges_in_its_step_with_lift_off(rough_road) -> None:  # type: ignore[no-untyped-def]
@@ -140,7 +140,7 @@ def test_contact_sanity_and_power_balance(rough_road) -> None:  # type: ignore[n
     road = nl.contact_road(st.tracks, st.dx_m, V, [0, 1], [0.0, 0.0], [0.25, 0.25],
                            sol.substeps)
     z = road.samples
-    zd = road.dz_m_per_s[:: 2 * sol.substeps].T
+    zd = road.dz_m_per_s[:, :: 2 * sol.substeps]
     G = system.contact_matrix
     would_be = (W[:, None] + system.tire_stiffness[:, None] * (z - G @ q)
                 + system.tire_damping[:, None] * (zd - G @ v))

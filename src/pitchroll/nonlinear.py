@@ -272,19 +272,17 @@ def vehicle_system(vehicle: Vehicle, model: str) -> ContactSystem:
 
 # ---------------------------------------------------------------------------- compiled loop
 @njit(cache=True)
-def _hermite(z0, z1, z2, d0, d1, d2, h, t, out, dout):
-    """The quintic through the road's values z and slopes d at 0, h/2 and h, and its slope,
-    evaluated at t (Newton form on the doubled nodes 0, 0, h/2, h/2, h, h), per contact."""
+def _hermite(zg, dg, h, t, out, dout):
+    """The quintic through the road's values zg[k] and slopes dg[k] at k h / 2 (k = 0, 1, 2),
+    and its slope, evaluated at t (Newton form on the doubled nodes 0, 0, h/2, h/2, h, h),
+    per contact."""
     nodes = np.array([0.0, 0.0, 0.5 * h, 0.5 * h, h, h])
     c = np.empty(6)
-    for j in range(z0.size):
-        c[0] = z0[j]
-        c[1] = z0[j]
-        c[2] = z1[j]
-        c[3] = z1[j]
-        c[4] = z2[j]
-        c[5] = z2[j]
-        slope = (d0[j], d1[j], d2[j])
+    for j in range(zg.shape[1]):
+        for k in range(3):
+            c[2 * k] = zg[k, j]
+            c[2 * k + 1] = zg[k, j]
+        slope = (dg[0, j], dg[1, j], dg[2, j])
         for order in range(1, 6):
             for i in range(5, order - 1, -1):
                 span = nodes[i] - nodes[i - order]
@@ -311,8 +309,8 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
     steps meeting where its would-be force crosses zero (module docstring)."""
     n = q.size
     nc = W.size
-    n_fine = z.shape[0]
-    n_period = zdd.shape[0]
+    n_fine = z.shape[1]
+    n_period = zdd.shape[1]
     per_sample = 2 * substeps
     record_states = q_out.shape[1] > 0
     f = np.empty(nc)  # total tire forces at (q, v)
@@ -328,8 +326,12 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
     xs = np.empty(nc)
     kv = np.empty((4, n))  # stage velocities
     ka = np.empty((4, n))  # stage accelerations
+    grid = np.empty((3, nc))  # the road at the step's start, middle and end (sub-grid)
+    dgrid = np.empty((3, nc))
     road = np.empty((3, nc))  # the road at a piece's start, middle and end
     droad = np.empty((3, nc))
+    z_start = np.empty(nc)
+    zd_start = np.empty(nc)
     za = np.empty(nc)
     zda = np.empty(nc)
     zb = np.empty(nc)
@@ -375,7 +377,10 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
             v[i] += sixth * (ka[0, i] + 2.0 * ka[1, i] + 2.0 * ka[2, i] + ka[3, i])
 
     m_first = (start % n_period) * per_sample
-    evaluate(q, v, z[m_first], zd[m_first], f, acc, x)
+    for j in range(nc):
+        z_start[j] = z[j, m_first]
+        zd_start[j] = zd[j, m_first]
+    evaluate(q, v, z_start, zd_start, f, acc, x)
     for r in range(n_run):
         s = (start + r) % n_period
         base = s * per_sample
@@ -396,7 +401,7 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
                         for i in range(n):
                             yd += G[j, i] * v[i]
                             ydd += G[j, i] * acc[i]
-                        rate[j, col] = kt[j] * (zd[m0, j] - yd) + ct[j] * (zdd[s, j] - ydd)
+                        rate[j, col] = kt[j] * (zd[j, m0] - yd) + ct[j] * (zdd[j, s] - ydd)
                     else:
                         rate[j, col] = 0.0
                 if record_states:
@@ -409,12 +414,15 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
                 acc0[i] = acc[i]
             for j in range(nc):
                 x0[j] = x[j]
-                road[0, j] = z[m0, j]
-                road[1, j] = z[m1, j]
-                road[2, j] = z[m2, j]
-                droad[0, j] = zd[m0, j]
-                droad[1, j] = zd[m1, j]
-                droad[2, j] = zd[m2, j]
+                grid[0, j] = z[j, m0]
+                grid[1, j] = z[j, m1]
+                grid[2, j] = z[j, m2]
+                dgrid[0, j] = zd[j, m0]
+                dgrid[1, j] = zd[j, m1]
+                dgrid[2, j] = zd[j, m2]
+                for k in range(3):
+                    road[k, j] = grid[k, j]
+                    droad[k, j] = dgrid[k, j]
             dt = h_sub
             for piece in range(3):
                 if piece == 1:
@@ -429,11 +437,9 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
                     if tau >= h_sub:
                         break
                     tau = min(max(tau, 1e-3 * h_sub), (1.0 - 1e-3) * h_sub)
-                    _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, 0.5 * tau,
-                             za, zda)
-                    _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub, tau, zb, zdb)
-                    _hermite(z[m0], z[m1], z[m2], zd[m0], zd[m1], zd[m2], h_sub,
-                             0.5 * (tau + h_sub), zc, zdc)
+                    _hermite(grid, dgrid, h_sub, 0.5 * tau, za, zda)
+                    _hermite(grid, dgrid, h_sub, tau, zb, zdb)
+                    _hermite(grid, dgrid, h_sub, 0.5 * (tau + h_sub), zc, zdc)
                     for i in range(n):
                         q[i] = q0[i]
                         v[i] = v0[i]
@@ -448,16 +454,16 @@ def _drive(q, v, AK, AC, P, G, kt, ct, W, z, zd, zdd, start, n_run, n_skip, subs
                     for j in range(nc):
                         road[0, j] = zb[j]
                         road[1, j] = zc[j]
-                        road[2, j] = z[m2, j]
+                        road[2, j] = grid[2, j]
                         droad[0, j] = zdb[j]
                         droad[1, j] = zdc[j]
-                        droad[2, j] = zd[m2, j]
+                        droad[2, j] = dgrid[2, j]
                     evaluate(q, v, road[0], droad[0], fs, acc, xs)
                     dt = h_sub - dt
                 step(dt)
                 if piece == 1:
                     continue
-                evaluate(q, v, z[m2], zd[m2], f, acc, x)
+                evaluate(q, v, grid[2], dgrid[2], f, acc, x)
                 if not split or piece == 2:
                     break
 
@@ -469,9 +475,9 @@ class ContactRoad:
 
     Attributes
     ----------
-    z_m, dz_m_per_s : ndarray, shape (n * 2 S, n_contacts)
+    z_m, dz_m_per_s : ndarray, shape (n_contacts, n * 2 S)
         Elevation [m] and its time derivative [m/s] at t = (i / (2 S)) dx / v.
-    ddz_m_per_s2 : ndarray, shape (n, n_contacts)
+    ddz_m_per_s2 : ndarray, shape (n_contacts, n)
         Second time derivative at the samples [m/s^2].
     substeps : int
         S, RK4 steps per sample.
@@ -485,7 +491,7 @@ class ContactRoad:
     @property
     def samples(self) -> FArray:
         """The inputs at the samples, shape (n_contacts, n) [m]."""
-        return np.ascontiguousarray(self.z_m[:: 2 * self.substeps].T)
+        return np.ascontiguousarray(self.z_m[:, :: 2 * self.substeps])
 
 
 def contact_road(
@@ -542,9 +548,9 @@ def contact_road(
     dfine = np.fft.irfft(big, n=n_fine, axis=-1)
     ddz = np.fft.irfft(zc * (-(omega**2)), n=n, axis=-1)
     return ContactRoad(
-        z_m=np.ascontiguousarray(fine.T),
-        dz_m_per_s=np.ascontiguousarray(dfine.T),
-        ddz_m_per_s2=np.ascontiguousarray(ddz.T),
+        z_m=fine,
+        dz_m_per_s=dfine,
+        ddz_m_per_s2=ddz,
         substeps=int(substeps),
     )
 

@@ -190,6 +190,25 @@ def model_options(func: F) -> F:
     )(func)
 
 
+#: ``--model`` of the commands that take whole vehicles too (``pitchroll.multibody``).
+VEHICLE_MODEL_CHOICE = click.Choice(["axle", "bicycle", "quarter", "vehicle"])
+
+
+def vehicle_model_options(func: F) -> F:
+    """:func:`model_options` with ``--model vehicle`` (a whole vehicle) allowed and
+    ``--model`` optional: left out, a whole-vehicle file or preset means ``vehicle``."""
+    func = boundary_option(func)
+    func = spacing_option(func)
+    func = click.option(
+        "--speed", "speed_kmh", required=True, help="Vehicle speed [km/h], > 0."
+    )(func)
+    return click.option(
+        "--model", type=VEHICLE_MODEL_CHOICE, default=None,
+        help="axle (roll), bicycle (pitch), quarter, or vehicle (a whole vehicle: "
+        "docs/vehicles.md; the default for a whole-vehicle file or preset).",
+    )(func)
+
+
 def _remember_footprint(
     ctx: click.Context, param: click.Parameter, value: str | None
 ) -> None:

@@ -10,12 +10,12 @@ from pitchroll.commands._common import (
     emit_json,
     handle_errors,
     load_vehicle_with_overrides,
-    model_options,
     profile_options,
     read_profile_file,
     refuse_inapplicable,
     resolve_spacing,
     speed_m_s,
+    vehicle_model_options,
     vehicle_options,
 )
 
@@ -23,7 +23,7 @@ from pitchroll.commands._common import (
 @click.command("analyze")
 @click.argument("profile", type=click.Path(dir_okay=True))
 @vehicle_options
-@model_options
+@vehicle_model_options
 @click.option("--lead-in", "lead_in_m", type=float, default=None, help="Lead-in excluded [m].")
 @click.option(
     "--solver",
@@ -46,7 +46,7 @@ def command(
     vehicle_spec: str,
     alpha: float | None,
     beta: float | None,
-    model: str,
+    model: str | None,
     speed_kmh: str,
     spacing: float | None,
     boundary: str,
@@ -58,6 +58,24 @@ def command(
 ) -> None:
     """Dynamic tire forces, DLC and std(dF/dt) of a vehicle on PROFILE."""
     speed = speed_m_s(speed_kmh)
+    from pitchroll.commands import vehicle_analyze
+
+    if vehicle_analyze.wants_whole_vehicle(model, vehicle_spec):
+        if solver == "nonlinear":
+            from pitchroll.errors import OptionError
+
+            raise OptionError("--solver nonlinear does not take whole vehicles yet; use "
+                              "spectral or time-domain")
+        vehicle_analyze.run(profile, vehicle_spec, speed, alpha=alpha, beta=beta,
+                            spacing=spacing, boundary=boundary, lead_in_m=lead_in_m,
+                            solver=solver, as_json=as_json, histories_path=histories_path,
+                            units=units)
+        return
+    if model is None:
+        from pitchroll.errors import OptionError
+
+        raise OptionError("--model is required for a two-contact vehicle: axle (roll), "
+                          "bicycle (pitch) or quarter; vehicle for a whole vehicle")
     refuse_inapplicable(model, beta=beta)
     spacing_m = resolve_spacing(model, spacing)
     from pitchroll.export import check_outputs

@@ -118,7 +118,7 @@ def force_spectra(
 
     Returns
     -------
-    ndarray, shape (n_contacts, *broadcast(P, n_freq)), complex
+    ndarray, shape ``(n_contacts, *broadcast(P, n_freq))``, complex
         Force spectrum per contact [N] (rfft convention). One parameter set (0-d
         parameters) is solved in blocks of :data:`FREQUENCY_BLOCK` frequencies, so that
         the working set stays a small multiple of the profile's samples.

@@ -6,7 +6,7 @@ import click
 
 from pitchroll.commands._common import (
     DEFAULT_SPACING_M,
-    MODEL_CHOICE,
+    VEHICLE_MODEL_CHOICE,
     boundary_option,
     emit_json,
     handle_errors,
@@ -24,7 +24,8 @@ from pitchroll.commands._common import (
 @click.command("sweep")
 @click.argument("profiles", nargs=-1, required=True, type=click.Path())
 @vehicle_file_option
-@click.option("--model", type=MODEL_CHOICE, required=True, help="axle, bicycle or quarter.")
+@click.option("--model", type=VEHICLE_MODEL_CHOICE, required=True,
+              help="axle, bicycle, quarter, or vehicle (a whole vehicle: --set axle.3.FIELD=...).")
 @click.option("--speed", "speed_kmh", default=None, help="Speed [km/h] (or --speeds).")
 @click.option("--speeds", "speeds_spec", default=None, help="Speeds [km/h]: START:STOP:N or V1,V2.")
 @click.option("--beta", "beta_spec", default=None, help="beta values: START:STOP:N or V1,V2,...")
@@ -81,6 +82,17 @@ def command(
         speeds = [speed_m_s(speed_kmh)]
     else:
         raise OptionError("--speed or --speeds is required (km/h)")
+    if model == "vehicle":  # a whole vehicle: any field by --set (docs/vehicles.md)
+        for option, value in (("--beta", beta_spec), ("--alpha", alpha_spec),
+                              ("--spacing", spacing_spec), ("--plot", plot_path)):
+            if value is not None:
+                raise OptionError(f"{option} does not apply to --model vehicle: sweep its "
+                                  "fields with --set, e.g. --set axle.3.suspension_stiffness=...")
+        from pitchroll.commands import vehicle_sweep
+
+        vehicle_sweep.run(profiles, vehicle_spec, speeds, extra, boundary=boundary,
+                          lead_in_m=lead_in_m, as_json=as_json, out_path=out_path, units=units)
+        return
     refuse_inapplicable(model, beta=beta_spec, spacing=spacing_spec)
     grid: dict[str, list[float]] = {}
     if beta_spec is not None:

@@ -43,7 +43,7 @@ from pitchroll.vehicle import preset  # noqa: E402
 
 SPEED = 80 / 3.6
 PIECE = 2**11  # samples of the solve_ivp piece (102 m, 4.6 s of travel)
-RTOLS = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
+RTOLS = (1e-3, 1e-4, 1e-5, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 1e-9, 1e-10)
 
 
 def best_of(func, repeats: int = 3) -> float:  # type: ignore[no-untyped-def]

@@ -31,6 +31,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_analyze.py
 	$(PY) benchmarks/bench_sweep.py
 	$(PY) benchmarks/bench_batch.py
+	$(PY) benchmarks/bench_nonlinear.py
 
 DOCS_STAMP := $(VENV)/.installed-docs
 

@@ -284,7 +284,10 @@ def test_belgian_block_lifts_off_and_differs_from_linear() -> None:
     assert r.lift_off_fraction is not None and np.all(r.lift_off_fraction > 0.2)
     assert r.force_N is not None and np.all(r.force_N + r.static_load_N[:, None] >= 0)
     assert np.all(r.dlc < 0.8 * linear.dlc)
-    assert r.extras["nonlinear"]["loops_in_statistics"] == nl.STATISTICS_LOOPS
+    # a 9.5 m loop lasts 1.1 s: the statistics pool enough loops for 60 s of travel
+    loop_s = r.force_N.shape[1] * road.dx_m / speed
+    loops = r.extras["nonlinear"]["loops_in_statistics"]
+    assert loops * loop_s >= nl.STATISTICS_TIME_S > (loops - 1) * loop_s
     assert any("never settle" in w for w in r.warnings)
     out = r.to_dict()
     assert out["solver"] == "nonlinear" and len(out["lift_off_fraction"]) == 2

@@ -68,7 +68,9 @@ With moderate lift-off the response repeats after one loop (an ISO 8608 class D 
 (class E and rougher at 80 km/h, the Belgian block) make an impact oscillator whose
 response can be subharmonic or chaotic (the 2 and 4 in RMS courses at 80 km/h): no loop
 repeats the one before. After :data:`MAX_PERIODS` loops the statistics are then pooled
-over the last :data:`STATISTICS_LOOPS` loops, the histories are those of the last loop,
+over the last :data:`STATISTICS_LOOPS` loops, or over as many as cover
+:data:`STATISTICS_TIME_S` of travel on a short loop (those loops driven in addition), the
+histories are those of the last loop,
 and a warning says so, with the loop-to-loop spread of DLC. In that regime the force
 history depends on every detail (of the road, of the step), and only its statistics
 mean something: DLC to about 1 % (measured over step sizes).
@@ -112,6 +114,8 @@ MAX_PERIODS = 8
 #: Loops pooled in the statistics when none repeats (a bouncing wheel's response can be
 #: subharmonic or chaotic: then no loop repeats the one before).
 STATISTICS_LOOPS = 4
+#: ... but at least this much travel time [s] (a 10 m loop at 30 km/h lasts 1.2 s).
+STATISTICS_TIME_S = 60.0
 #: Amplitude ratio the start-up transient decays to in the warm-up before the loops [-].
 WARM_UP_DECAY = 1e-12
 #: Flat-road samples the vehicle starts on before the first sample (``lead-in``).
@@ -567,7 +571,8 @@ class Solution:
         (of the last loop for the periodic boundaries).
     force_std_N, rate_std_N_per_s : ndarray, shape (n_contacts,)
         Standard deviations of F - W [N] and of dF/dt [N/s]: over the window, or pooled
-        over the last :data:`STATISTICS_LOOPS` loops when no loop repeated.
+        over the last loops when no loop repeated (:data:`STATISTICS_LOOPS`,
+        :data:`STATISTICS_TIME_S`).
     lift_off_fraction : ndarray, shape (n_contacts,)
         Share of the same samples with F = 0 [-].
     loop_force_std_N : ndarray, shape (n_loops, n_contacts)
@@ -724,7 +729,10 @@ def solve(
         warm = int(math.ceil(speed_m_s * math.log(1.0 / WARM_UP_DECAY) / sigma / dx_m))
         drive((-warm) % n, warm, warm, 0)
         converged = False
-        while periods < MAX_PERIODS:
+        n_stat = max(STATISTICS_LOOPS,
+                     math.ceil(STATISTICS_TIME_S * speed_m_s / (n * dx_m) - 1e-9))
+        max_loops = MAX_PERIODS + n_stat - STATISTICS_LOOPS
+        while periods < max_loops:
             q0, v0 = q.copy(), v.copy()
             force, rate, q_out, v_out = drive(0, n, 0, n)
             periods += 1
@@ -735,7 +743,7 @@ def solve(
             if residual <= PERIODIC_TOLERANCE:
                 converged = True
                 break
-        pooled = pooled[-1:] if converged else pooled[-STATISTICS_LOOPS:]
+        pooled = pooled[-1:] if converged else pooled[-n_stat:]
     else:
         n_meas = n if n_data is None else int(n_data)
         before = N_BEFORE + int(math.ceil(float(np.max(foot)) / dx_m))
@@ -968,14 +976,16 @@ def _result(
         notes.append(bw.message(st.source, st.dx_m, speed_m_s, band_hz, hop))
     if not sol.converged:
         loop_dlc = sol.loop_force_std_N / static
-        spread = float(np.max((loop_dlc.max(axis=0) - loop_dlc.min(axis=0))
-                              / loop_dlc.mean(axis=0)))
+        mean_dlc = loop_dlc.mean(axis=0)
+        spread = float(np.max((loop_dlc.max(axis=0) - loop_dlc.min(axis=0)) / mean_dlc))
+        k = loop_dlc.shape[0]
+        error = float(np.max(loop_dlc.std(axis=0) / np.sqrt(k) / mean_dlc))
         notes.append(
             f"{st.source}: at {speed_m_s * 3.6:.4g} km/h the bouncing wheels never settle "
-            f"into a response that repeats with the loop (after {sol.periods} loops its end "
-            f"still differs from its start by {sol.residual:.1e} of the static load): DLC and "
-            f"std(dF/dt) are pooled over the last {sol.loops_in_statistics} loops, whose DLC "
-            f"differ by up to {spread:.1%}; the histories are of the last loop"
+            f"into a response that repeats with the loop (its end still differs from its "
+            f"start by {sol.residual:.1e} of the static load): DLC and std(dF/dt) are pooled "
+            f"over the last {k} loops, whose DLC differ by up to {spread:.1%} (the pooled "
+            f"value's standard error about {error:.1%}); the histories are of the last loop"
         )
     recorded = tuple(_warn(line) for line in notes)
     steps = list(st.steps)

@@ -46,14 +46,15 @@ def params() -> batch.BatchParameters:
 
 @pytest.fixture(scope="module")
 def profiles(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """40 two-track random roads of 100 m at 0.05 m (2000 samples) and 2 bad files."""
+    """40 two-track random roads of 100 m at 0.05 m (2000 samples; a random walk of 0.1 mm a
+    step, rough but with the wheels on the road at 80 km/h) and 2 bad files."""
     root = tmp_path_factory.mktemp("profiles")
     rng = np.random.default_rng(20240611)
     x = np.arange(2000) * 0.05
     for i in range(N_GOOD):
         sub = root / ("north" if i % 2 else "south")
         sub.mkdir(exist_ok=True)
-        z = np.cumsum(rng.normal(0.0, 1e-3, (2, x.size)), axis=1)
+        z = np.cumsum(rng.normal(0.0, 1e-4, (2, x.size)), axis=1)
         z -= z.mean(axis=1, keepdims=True)
         np.savetxt(sub / f"section_{i:03d}.csv", np.column_stack([x, z.T]), delimiter=",",
                    header="distance_m,left_m,right_m", comments="", fmt="%.10g")

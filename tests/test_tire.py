@@ -228,3 +228,39 @@ def test_nonlinear_sweep_equals_single_nonlinear_runs() -> None:
         assert one.lift_off_fraction is not None
         np.testing.assert_allclose(res.lift_off_fraction[0, 0, i], one.lift_off_fraction)
         assert np.all(one.lift_off_fraction > 0)
+
+
+@pytest.mark.filterwarnings("ignore:.*never settle")
+def test_batch_records_lift_off_and_runs_the_nonlinear_solver(tmp_path: Path) -> None:
+    """`batch` (in-process for a small batch) records each linear row's lift-off share and
+    says so in one line; `--solver nonlinear` gives each row the nonlinear answer."""
+    import pandas as pd
+    from click.testing import CliRunner
+
+    from pitchroll.cli import main
+    from pitchroll.io import read_profile
+    from pitchroll.nonlinear import simulate as nonlinear
+
+    data = Path(__file__).parents[1] / "src" / "pitchroll" / "data"
+    crg = data / "belgian_block.crg"
+    out = tmp_path / "lin"
+    res = CliRunner().invoke(main, ["batch", str(crg), "--model", "quarter", "--speed", "60",
+                                    "--out", str(out), "-q"])
+    assert res.exit_code == 0, res.output
+    lines = [ln for ln in res.stderr.splitlines() if "leave the road" in ln]
+    assert len(lines) == 1 and "1 of 1 profiles" in lines[0]
+    rows = pd.read_csv(out / "results.csv")
+    lift = [c for c in rows.columns if c.startswith("lift_off_fraction")][0]
+    one = analyze(read_profile(crg), TRUCK, "quarter", 60 / 3.6, histories=False)
+    assert one.lift_off_fraction is not None
+    assert rows[lift].iloc[0] == pytest.approx(one.lift_off_fraction[0], rel=1e-9)
+    out_nl = tmp_path / "nl"
+    res = CliRunner().invoke(main, ["batch", str(crg), "--model", "quarter", "--speed", "60",
+                                    "--out", str(out_nl), "-q", "--solver", "nonlinear"])
+    assert res.exit_code == 0, res.output
+    rows = pd.read_csv(out_nl / "results.csv")
+    dlc = [c for c in rows.columns if c.startswith("dlc")][0]
+    nl = nonlinear(read_profile(crg), TRUCK, "quarter", 60 / 3.6, histories=False)
+    assert rows[dlc].iloc[0] == pytest.approx(nl.dlc[0], rel=1e-9)
+    assert nl.lift_off_fraction is not None
+    assert rows[lift].iloc[0] == pytest.approx(nl.lift_off_fraction[0], rel=1e-9) > 0

@@ -140,6 +140,9 @@ class BatchParameters:
         Tire-envelopment moving average applied before the analysis [m].
     start_m, end_m : float, optional
         Chainage window of every profile [m] (``--start/--end``).
+    solver : {"spectral", "nonlinear"}
+        ``spectral``: the exact linear solution (its lift-off share recorded per row);
+        ``nonlinear``: tires that cannot pull (:mod:`pitchroll.nonlinear`).
     """
 
     vehicle: Vehicle
@@ -153,11 +156,15 @@ class BatchParameters:
     envelope_m: float | None = None
     start_m: float | None = None
     end_m: float | None = None
+    solver: str = "spectral"
 
     def __post_init__(self) -> None:
         from pitchroll.boundary import check_options
 
         check_options(self.model, self.boundary, self.speed_m_s, self.spacing_m)
+        if self.solver not in ("spectral", "nonlinear"):
+            raise OptionError(
+                f"batch solver must be spectral or nonlinear, got {self.solver!r}")
         if self.spikes not in ("keep", "remove"):
             raise OptionError(f"batch spikes must be keep or remove, got {self.spikes!r}")
 
@@ -176,6 +183,7 @@ class BatchParameters:
             "envelope_m": self.envelope_m,
             "start_m": self.start_m,
             "end_m": self.end_m,
+            "solver": self.solver,
         }
 
     def differences(self, recorded: dict[str, Any]) -> list[str]:
@@ -191,7 +199,8 @@ class BatchParameters:
             if mine[key] != recorded.get(key):
                 out.append(f"{key} {recorded.get(key)!r} there, {mine[key]!r} now")
         for key, default in (("units", None), ("crg_offsets_m", None), ("spikes", "keep"),
-                             ("envelope_m", None), ("start_m", None), ("end_m", None)):
+                             ("envelope_m", None), ("start_m", None), ("end_m", None),
+                             ("solver", "spectral")):
             if mine[key] != recorded.get(key, default):  # older run.json: the defaults
                 out.append(f"{key} {recorded.get(key, default)!r} there, {mine[key]!r} now")
         for key, unit, scale in (("speed_m_s", "km/h", 3.6), ("spacing_m", "m", 1.0)):
@@ -336,9 +345,12 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
             spikes=params.spikes, envelope_m=params.envelope_m,
             start_m=params.start_m, end_m=params.end_m,
         )
+    solve = analyze
+    if params.solver == "nonlinear":
+        from pitchroll.nonlinear import simulate as solve
     with warnings.catch_warnings():  # recorded in the row (lift-off, band) instead
         warnings.simplefilter("ignore")
-        result = analyze(
+        result = solve(
             profile, params.vehicle, params.model, params.speed_m_s,
             spacing_m=params.spacing_m, boundary=params.boundary, histories=False,
         )

@@ -122,6 +122,26 @@ def spacing_option(func: F) -> F:
                         help=_SPACING_HELP)(func)
 
 
+def solver_option(*choices: str) -> Callable[[F], F]:
+    """``--solver``: the solvers a command offers, with one help text for all of them."""
+    texts = {
+        "spectral": "spectral: exact, frequency domain (linear; lift-off is checked and said)",
+        "time-domain": "time-domain: the independent linear check",
+        "nonlinear": "nonlinear: tires that cannot pull (wheel lift-off), time domain, compiled",
+    }
+
+    def decorate(func: F) -> F:
+        return click.option(
+            "--solver",
+            type=click.Choice(list(choices)),
+            default="spectral",
+            show_default=True,
+            help="; ".join(texts[c] for c in choices) + ".",
+        )(func)
+
+    return decorate
+
+
 def quiet_option(func: F) -> F:
     """``-q/--quiet``: no progress bar (none is shown either when stderr is not a terminal)."""
     return click.option("--quiet", "-q", is_flag=True,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from typing import Any
 
 import click
 
@@ -14,6 +15,7 @@ from pitchroll.commands._common import (
     quiet_option,
     resolve_spacing,
     show_progress,
+    solver_option,
     speed_m_s,
     vehicle_file_option,
 )
@@ -42,6 +44,7 @@ from pitchroll.commands._common import (
     help="Profiles per Dask task [default: 25].",
 )
 @click.option("--retry-errors", is_flag=True, help="Analyse again files that failed before.")
+@solver_option("spectral", "nonlinear")
 @quiet_option
 @profile_options
 @handle_errors
@@ -58,6 +61,7 @@ def command(
     timeout_s: str,
     files_per_task: int | None,
     retry_errors: bool,
+    solver: str,
     quiet: bool,
     units: str | None,
 ) -> None:
@@ -81,6 +85,7 @@ def command(
         spikes="remove" if meta.get("pitchroll.spikes") == "remove" else "keep",
         start_m=meta.get("pitchroll.start"),
         end_m=meta.get("pitchroll.end"),
+        solver=solver,
     )
     done = 0
 
@@ -109,9 +114,32 @@ def command(
             f"({summary.n_done} analysed now, {summary.n_skipped} done before, "
             f"{summary.elapsed_s:.1f} s) in {summary.outdir}{_where(summary)}; {model} model"
             + (f", spacing {spacing:g} m" if spacing is not None else "")
-            + f", {speed * 3.6:g} km/h, boundary {boundary}",
+            + f", {speed * 3.6:g} km/h, boundary {boundary}, solver {solver}",
             err=True,
         )
+    _say_lift_off(summary, solver)
+
+
+def _say_lift_off(summary: Any, solver: str) -> None:
+    """One warning line when linear answers in the folder lift off (rows' lift_off_fraction)."""
+    if solver != "spectral" or summary.n_results == 0:
+        return
+    import pandas as pd
+
+    from pitchroll.warn import emit
+
+    table = summary.outdir / "results.csv"
+    if not table.is_file():
+        return
+    rows = pd.read_csv(table)
+    column = next((c for c in rows.columns if c.startswith("lift_off_fraction")), None)
+    if column is None:
+        return
+    lifted = rows.loc[rows[column] > 0, rows.columns[0]].nunique()
+    if lifted:
+        emit(f"{summary.outdir}: the wheels leave the road in the linear answers of {lifted} "
+             f"of {rows[rows.columns[0]].nunique()} profiles ({column} in results.csv): "
+             "the linear model pulls on the road there; rerun those with --solver nonlinear")
 
 
 def _where(summary: object) -> str:

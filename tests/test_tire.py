@@ -264,3 +264,35 @@ def test_batch_records_lift_off_and_runs_the_nonlinear_solver(tmp_path: Path) ->
     assert rows[dlc].iloc[0] == pytest.approx(nl.dlc[0], rel=1e-9)
     assert nl.lift_off_fraction is not None
     assert rows[lift].iloc[0] == pytest.approx(nl.lift_off_fraction[0], rel=1e-9) > 0
+
+
+@pytest.mark.filterwarnings("ignore:.*never settle")
+def test_cli_sweep_nonlinear_and_histories_hold_the_total_load(tmp_path: Path) -> None:
+    """`sweep --solver nonlinear` gives the library's nonlinear points, with their lift-off
+    share; `analyze --histories` holds the total load beside the dynamic force."""
+    import pandas as pd
+    from click.testing import CliRunner
+
+    from pitchroll.cli import main
+    from pitchroll.io import read_profile
+    from pitchroll.nonlinear import simulate as nonlinear
+
+    crg = Path(__file__).parents[1] / "src" / "pitchroll" / "data" / "belgian_block.crg"
+    res = CliRunner().invoke(main, ["sweep", str(crg), "--model", "quarter", "--speed", "30",
+                                    "--set", "sprung_mass=6000,7000", "--solver", "nonlinear",
+                                    "--json", "-q"])
+    assert res.exit_code == 0, res.output
+    points = json.loads(res.stdout)["points"]
+    one = nonlinear(read_profile(crg), TRUCK.with_values(sprung_mass=7000.0), "quarter",
+                    30 / 3.6, histories=False)
+    assert points[1]["dlc"] == pytest.approx(one.dlc.tolist(), rel=1e-12)
+    assert one.lift_off_fraction is not None
+    assert points[1]["lift_off_fraction"] == pytest.approx(one.lift_off_fraction.tolist())
+    hist = tmp_path / "h.csv"
+    res = CliRunner().invoke(main, ["analyze", str(crg), "--model", "axle", "--speed", "30",
+                                    "--solver", "nonlinear", "--histories", str(hist)])
+    assert res.exit_code == 0, res.output
+    table = pd.read_csv(hist)
+    assert table["load_left_N"].min() == 0.0  # the wheel in the air carries nothing
+    np.testing.assert_allclose(table["load_left_N"] - table["force_left_N"],
+                               TRUCK.static_loads("axle")[0], rtol=1e-6)

@@ -442,8 +442,9 @@ def _write_listed(folder: Path, files: Sequence[str], kind: str) -> None:
 
 
 def write_histories_csv(result: Result, path: str | Path) -> None:
-    """Force and rate histories per contact, columns with units and contact labels
-    (``force_left_N``, ``rate_left_N_per_s`` ...; :func:`pitchroll.names.contact_column`)."""
+    """Force, rate and total-load histories per contact, columns with units and contact labels
+    (``force_left_N``, ``rate_left_N_per_s``, ``load_left_N`` ...;
+    :func:`pitchroll.names.contact_column`)."""
     if result.distance_m is None or result.force_N is None or result.rate_N_per_s is None:
         raise OptionError("the result holds no force histories (computed with histories=False)")
     from pitchroll.names import contact_column
@@ -452,8 +453,11 @@ def write_histories_csv(result: Result, path: str | Path) -> None:
             result.speed_m_s]
     names = ["distance_m", "time_s"]
     for i, label in enumerate(result.labels):  # glossary names: force_left_N, rate_left_N_per_s
-        cols += [result.force_N[i], result.rate_N_per_s[i]]
-        names += [contact_column("force", label), contact_column("rate", label)]
+        # the total load (static + dynamic; with the nonlinear solver what the tire applies)
+        cols += [result.force_N[i], result.rate_N_per_s[i],
+                 result.force_N[i] + result.static_load_N[i]]
+        names += [contact_column("force", label), contact_column("rate", label),
+                  contact_column("load", label)]
     with atomic_path(path) as tmp:
         np.savetxt(tmp, np.column_stack(cols), delimiter=",", header=",".join(names),
                    comments="", fmt="%.9g")
@@ -494,6 +498,8 @@ def sweep_table(result: Any) -> Any:
                     "force_std_N": result.force_std_N[full],
                     "static_load_N": result.static_load_N[full],
                     "lead_in_m": result.lead_in_m[index],
+                    **({} if getattr(result, "lift_off_fraction", None) is None else
+                       {"lift_off_fraction": result.lift_off_fraction[full]}),
                 }
             )
     return pd.DataFrame(rows)

@@ -14,6 +14,7 @@ from pitchroll.commands._common import (
     read_profile_file,
     refuse_inapplicable,
     resolve_spacing,
+    solver_option,
     speed_m_s,
     vehicle_model_options,
     vehicle_options,
@@ -25,12 +26,7 @@ from pitchroll.commands._common import (
 @vehicle_options
 @vehicle_model_options
 @click.option("--lead-in", "lead_in_m", type=float, default=None, help="Lead-in excluded [m].")
-@click.option(
-    "--solver",
-    type=click.Choice(["spectral", "time-domain", "nonlinear"]),
-    default="spectral",
-    show_default=True,
-)
+@solver_option("spectral", "time-domain", "nonlinear")
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
 @click.option(
     "--histories",

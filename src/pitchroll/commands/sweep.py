@@ -16,6 +16,7 @@ from pitchroll.commands._common import (
     read_profile_file,
     refuse_inapplicable,
     show_progress,
+    solver_option,
     speed_m_s,
     vehicle_file_option,
 )
@@ -47,6 +48,7 @@ from pitchroll.commands._common import (
               help="Write the results: .nc, .csv or .xlsx (then stdout gets one summary line, "
               "not the table).")
 @click.option("--plot", "plot_path", type=click.Path(), default=None, help="Write a figure (.png).")
+@solver_option("spectral", "nonlinear")
 @quiet_option
 @profile_options
 @handle_errors
@@ -65,6 +67,7 @@ def command(
     as_json: bool,
     out_path: str | None,
     plot_path: str | None,
+    solver: str,
     quiet: bool,
     units: str | None,
 ) -> None:
@@ -124,7 +127,7 @@ def command(
     vehicle = load_vehicle_with_overrides(vehicle_spec)
     roads = [read_profile_file(p, units) for p in profiles]
     result = run_sweep(roads, vehicle, model, speeds, grid, boundary=boundary,
-                       lead_in_m=lead_in_m, progress=show_progress(quiet))
+                       lead_in_m=lead_in_m, progress=show_progress(quiet), solver=solver)
     figure = None
     if plot_path is not None:  # drawn before anything is written: a failure writes nothing
         from pitchroll.plots import sweep_figure

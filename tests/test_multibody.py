@@ -391,3 +391,28 @@ def test_dlc_per_axle_figure(tmp_path: Path) -> None:
     assert len(ax.patches) == 20
     ax.figure.savefig(tmp_path / "dlc.png")
     assert (tmp_path / "dlc.png").stat().st_size > 1000
+
+
+def test_body_outputs_by_cross_spectra_equal_row_by_row() -> None:
+    v = assemble(load_whole_vehicle("rigid-3axle-tandem"))
+    prof = road(n=2048)
+    st = multibody.setup(prof, v, 20.0, boundary="periodic")
+    rs = spectral.road_spectrum(st)
+    omega = rs.kappa_rad_per_m * 20.0
+    z = multibody.wheel_spectra(rs, v, v.wheel_footprint_m)
+    _, q, stroke = multibody.core_response(omega, [v], z)
+    out = multibody.body_outputs(rs, v, 20.0, 0, q[0], stroke[0], omega,
+                                 points=[("truck", 6.0, -0.9)])
+    nc = v.n_core
+    z_row, pitch_row, roll_row = v.body_rows["truck"]
+    for row, key in ((z_row, "bounce_rms_m"), (pitch_row, "pitch_rms_rad"),
+                     (roll_row, "roll_rms_rad")):
+        direct = spectral.statistics(rs, (row[:nc] @ q[0])[None], 20.0)[0][0]
+        assert out["bodies"][0][key] == pytest.approx(direct, rel=1e-10)
+    point = v.point_row("truck", 6.0, -0.9)[:nc] @ q[0] * -(omega**2)
+    direct = spectral.statistics(rs, point[None], 20.0)[0][0]
+    assert out["acceleration_points"][0]["acceleration_rms_m_s2"] == pytest.approx(direct,
+                                                                                  rel=1e-10)
+    for side, row in v.group_stroke_rows.items():
+        direct = spectral.statistics(rs, (row[:nc] @ q[0])[None], 20.0)[0][0]
+        assert out["group_stroke_rms_m"][side] == pytest.approx(direct, rel=1e-10)

@@ -58,6 +58,8 @@ CArray = NDArray[np.complex128]
 
 #: Elements of the batched (P, F, n, n) core matrix computed at once (memory bound).
 CHUNK_ELEMENTS = 1 << 22
+#: Frequencies solved at once by :func:`core_response` (blocks that stay in the cache).
+FREQUENCY_BLOCK = 4096
 
 
 def as_assembled(vehicle: AssembledVehicle | WholeVehicle) -> AssembledVehicle:
@@ -131,15 +133,23 @@ def wheel_spectra(road: RoadSpectrum, vehicle: AssembledVehicle, footprint_m: Ar
     """Road spectrum under each wheel: ``Z_t exp(-i kappa x_w) sinc(kappa L_w / 2)`` [m]."""
     kappa = road.kappa_rad_per_m
     out = np.empty((vehicle.n_wheels, kappa.size), dtype=complex)
-    factors: dict[tuple[float, float], CArray] = {}  # delay times footprint, per (x, L)
-    for w in range(vehicle.n_wheels):
-        key = (float(vehicle.wheel_x_m[w]), float(footprint_m[w]))
-        if key not in factors:
-            factor = np.exp(-1j * kappa * key[0]) if key[0] else np.ones(kappa.size, complex)
-            if key[1] > 0:
-                factor *= footprint_factor(kappa, key[1])
-            factors[key] = factor
-        np.multiply(road.spectra[vehicle.wheel_track[w] - 1], factors[key], out=out[w])
+    keys = [(float(vehicle.wheel_x_m[w]), float(footprint_m[w]))
+            for w in range(vehicle.n_wheels)]
+    for a in range(0, kappa.size, FREQUENCY_BLOCK):  # in cache-sized blocks
+        sl = slice(a, a + FREQUENCY_BLOCK)
+        k = kappa[sl]
+        factors: dict[tuple[float, float], CArray] = {}  # delay times footprint, per (x, L)
+        sincs: dict[float, Array] = {}
+        for w, key in enumerate(keys):
+            if key not in factors:
+                factor = np.exp(-1j * (k * key[0])) if key[0] else np.ones(k.size, complex)
+                if key[1] > 0:
+                    if key[1] not in sincs:
+                        sincs[key[1]] = footprint_factor(k, key[1])
+                    factor *= sincs[key[1]]
+                factors[key] = factor
+            np.multiply(road.spectra[vehicle.wheel_track[w] - 1, sl], factors[key],
+                        out=out[w, sl])
     return out
 
 
@@ -262,8 +272,6 @@ def core_response(
         return np.stack([getattr(v, name) for v in vehicles])
 
     rows = np.concatenate([stack("corner_rows"), stack("direct_rows")], axis=1)  # (P,nt,nc)
-    iw = 1j * omega
-    w2 = omega * omega
     # per-wheel coefficients, computed once per distinct parameter set of a wheel (the two
     # sides of an axle, the axles of a group usually share theirs): its "kind"
     ks, cs = stack("corner_stiffness_N_m"), stack("corner_damping_Ns_m")
@@ -279,32 +287,18 @@ def core_response(
             values.append(tuple(col[:, None] for col in key))
     direct_keys: dict[bytes, int] = {}
     direct_kinds: list[int] = []
-    t_direct: list[CArray] = []
+    direct_values: list[tuple[Array, Array]] = []
     for w in dw:
         key = np.stack([kt[:, w], ct[:, w]])
         direct_kinds.append(direct_keys.setdefault(key.tobytes(), len(direct_keys)))
-        if direct_kinds[-1] == len(t_direct):
-            t_direct.append(kt[:, w, None] + iw * ct[:, w, None])
-    # corner j: e = s v / d, g = s t / d (eliminated unsprung mass), force F = a Z - g p with
-    # a = t (s - w^2 m) / d,
-    # stroke p - u = (v p - t Z) / d; direct wheel: F = t (Z - p)
-    coef_e, coef_g, coef_a, coef_v, coef_t = [], [], [], [], []
-    for k_s, c_s, m_u, k_t, c_t in values:
-        s_ = k_s + iw * c_s
-        t_ = k_t + iw * c_t
-        v_ = t_ - w2 * m_u
-        inv_d = 1.0 / (s_ + v_)
-        s_d = s_ * inv_d
-        coef_e.append(s_d * v_)
-        coef_g.append(s_d * t_)
-        coef_a.append(t_ * (s_ - w2 * m_u) * inv_d)
-        coef_v.append(v_ * inv_d)
-        coef_t.append(t_ * inv_d)
+        if direct_kinds[-1] == len(direct_values):
+            direct_values.append((kt[:, w, None], ct[:, w, None]))
     # D_ij = K0_ij + i w C0_ij - w^2 M0_ij + sum_kinds coef_k sum_{t of kind k} R_ti R_tj:
-    # one real product with the upper-triangle weights W (P, n_pairs, 3 + n_kinds); a left-
-    # right symmetric vehicle's bounce-roll weights cancel exactly (structural zeros)
+    # one real product with the upper-triangle weights W (P, n_pairs, 3 + n_kinds) of the
+    # structurally nonzero pairs (a left-right symmetric vehicle's bounce-roll weights cancel
+    # exactly)
     iu, ju = np.triu_indices(nc)
-    n_kinds = len(values) + len(t_direct)
+    n_kinds = len(values) + len(direct_values)
     W = np.zeros((P, iu.size, 3 + n_kinds))
     W[:, :, 0] = stack("core_K")[:, iu, ju]
     W[:, :, 1] = stack("core_C")[:, iu, ju]
@@ -314,41 +308,69 @@ def core_response(
         W[:, :, 3 + kinds[j]] += products[:, j]
     for j in range(dw.size):
         W[:, :, 3 + len(values) + direct_kinds[j]] += products[:, nco + j]
-    structural = np.any(W != 0.0, axis=(0, 2))
+    structural = np.flatnonzero(np.any(W != 0.0, axis=(0, 2)))
+    W = np.ascontiguousarray(W[:, structural])
+    rows_t = np.ascontiguousarray(np.swapaxes(rows, 1, 2))
     nt = nco + dw.size
-    coef = np.empty((P, 3 + n_kinds, F), dtype=complex)
-    coef[:, 0] = 1.0
-    coef[:, 1] = iw
-    coef[:, 2] = -w2
-    for k, e in enumerate(coef_e):
-        coef[:, 3 + k] = e
-    for k, t in enumerate(t_direct):
-        coef[:, 3 + len(values) + k] = t
-    gain = np.empty((P, nt, F), dtype=complex)
-    for j, w in enumerate(cw):
-        np.multiply(coef_g[kinds[j]], Z[:, w], out=gain[:, j])
-    for j, w in enumerate(dw):
-        np.multiply(t_direct[direct_kinds[j]], Z[:, w], out=gain[:, nco + j])
-    pairs = _real_matmul(W, coef)  # (P, n_pairs, F)
-    rhs = _real_matmul(np.swapaxes(rows, 1, 2), gain)  # (P, nc, F)
-    entries: list[list[CArray | None]] = [[None] * nc for _ in range(nc)]
-    for m in range(iu.size):
-        if structural[m]:
-            entries[int(iu[m])][int(ju[m])] = pairs[:, m]
-    qc = np.moveaxis(solve_symmetric(entries, [rhs[:, i] for i in range(nc)]), 0, 1)
-    pq = _real_matmul(rows, qc)  # (P, nt, F): each wheel's parent point
     forces = np.empty((P, nw, F), dtype=complex)
-    stroke = np.empty((P, nw, F), dtype=complex)
-    stroke[:, dw] = 0.0
-    for j, w in enumerate(cw):
-        k = kinds[j]
-        np.multiply(coef_a[k], Z[:, w], out=forces[:, w])
-        forces[:, w] -= coef_g[k] * pq[:, j]
-        np.multiply(coef_v[k], pq[:, j], out=stroke[:, w])  # (v p - t Z) / d
-        stroke[:, w] -= coef_t[k] * Z[:, w]
-    for j, w in enumerate(dw):
-        np.subtract(Z[:, w], pq[:, nco + j], out=forces[:, w])
-        forces[:, w] *= t_direct[direct_kinds[j]]
+    qc = np.empty((P, nc, F), dtype=complex)
+    stroke = np.zeros((P, nw, F), dtype=complex)
+    # frequency blocks small enough for the cache: the same operations, far less memory
+    # traffic and no large temporaries
+    for a in range(0, F, FREQUENCY_BLOCK):
+        sl = slice(a, min(F, a + FREQUENCY_BLOCK))
+        om = omega[sl]
+        iw = 1j * om
+        w2 = om * om
+        z = Z[:, :, sl]
+        n_f = om.size
+        coef = np.empty((P, 3 + n_kinds, n_f), dtype=complex)
+        coef[:, 0] = 1.0
+        coef[:, 1] = iw
+        coef[:, 2] = -w2
+        # corner: e = s v / d, g = s t / d (eliminated unsprung mass), force F = a Z - g p
+        # with a = t (s - w^2 m) / d, stroke p - u = (v p - t Z) / d; direct: F = t (Z - p)
+        coef_g, coef_a, coef_v, coef_t = [], [], [], []
+        for k, (k_s, c_s, m_u, k_t, c_t) in enumerate(values):
+            s_ = k_s + iw * c_s
+            t_ = k_t + iw * c_t
+            v_ = t_ - w2 * m_u
+            inv_d = 1.0 / (s_ + v_)
+            s_d = s_ * inv_d
+            np.multiply(s_d, v_, out=coef[:, 3 + k])
+            coef_g.append(s_d * t_)
+            coef_a.append(t_ * (s_ - w2 * m_u) * inv_d)
+            coef_v.append(v_ * inv_d)
+            coef_t.append(t_ * inv_d)
+        t_direct = []
+        for k, (k_t, c_t) in enumerate(direct_values):
+            t_direct.append(k_t + iw * c_t)
+            coef[:, 3 + len(values) + k] = t_direct[-1]
+        gain = np.empty((P, nt, n_f), dtype=complex)
+        for j, w in enumerate(cw):
+            np.multiply(coef_g[kinds[j]], z[:, w], out=gain[:, j])
+        for j, w in enumerate(dw):
+            np.multiply(t_direct[direct_kinds[j]], z[:, w], out=gain[:, nco + j])
+        pairs = _real_matmul(W, coef)  # (P, n_structural, f)
+        rhs = _real_matmul(rows_t, gain)  # (P, nc, f)
+        entries: list[list[CArray | None]] = [[None] * nc for _ in range(nc)]
+        for m, pair in enumerate(structural):
+            entries[int(iu[pair])][int(ju[pair])] = pairs[:, m]
+        q_blk = solve_symmetric(entries, [rhs[:, i] for i in range(nc)])  # (nc, P, f)
+        qc[:, :, sl] = np.moveaxis(q_blk, 0, 1)
+        pq = _real_matmul(rows, qc[:, :, sl])  # (P, nt, f): each wheel's parent point
+        for j, w in enumerate(cw):
+            k = kinds[j]
+            out = forces[:, w, sl]
+            np.multiply(coef_a[k], z[:, w], out=out)
+            out -= coef_g[k] * pq[:, j]
+            out = stroke[:, w, sl]
+            np.multiply(coef_v[k], pq[:, j], out=out)
+            out -= coef_t[k] * z[:, w]
+        for j, w in enumerate(dw):
+            out = forces[:, w, sl]
+            np.subtract(z[:, w], pq[:, nco + j], out=out)
+            out *= t_direct[direct_kinds[j]]
     return forces, qc, stroke
 
 
@@ -507,12 +529,18 @@ def _result(
     else:
         f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
                                                   histories=histories)
-    if f_hist is None:  # the lift-off check needs the force over the window
-        check = np.fft.irfft(forces, n=road.n_fft, axis=-1)[..., first : road.n_data]
+    if f_hist is None:  # the lift-off check needs the force over the window; single
+        # precision is ample to tell a total load <= 0 (a relative error of 1e-7)
+        check = np.fft.irfft(forces.astype(np.complex64), n=road.n_fft,
+                             axis=-1)[..., first : road.n_data]
     else:
         check = f_hist
     static = v.static_load_N
-    lift = lift_off_fraction(static, check)
+    if check.dtype == np.float32:  # as tire.lift_off_fraction, without widening the samples
+        lift = np.count_nonzero(check <= -static.astype(np.float32)[:, None],
+                                axis=-1) / check.shape[-1]
+    else:
+        lift = lift_off_fraction(static, check)
     extras = ({} if points is None
               else body_outputs(road, v, speed_m_s, first, q, stroke, omega, points))
     hop = wheel_hop_hz(v.M, v.K)
@@ -596,20 +624,41 @@ def body_outputs(
         rows.append(z)
         rows.append(pitch if pitch is not None else np.zeros_like(z))
         rows.append(roll if roll is not None else np.zeros_like(z))
-    disp = _real_matmul(np.array(rows)[:, :nc], q)  # (3 n_bodies, F)
+    disp_rows = np.array(rows)[:, :nc]
     acc_rows = [v.point_row(b.name, b.x, 0.0) for b in desc.body]
     acc_rows += [v.point_row(name, x, y) for name, x, y in points]
-    acc = -(omega * omega) * _real_matmul(np.array(acc_rows)[:, :nc], q)
+    acc_r = np.array(acc_rows)[:, :nc]
     groups = list(v.group_stroke_rows)
-    gstroke = (_real_matmul(np.array([v.group_stroke_rows[k] for k in groups])[:, :nc], q)
-               if groups
-               else np.zeros((0, omega.size), dtype=complex))
-    stds = _std(road, np.concatenate([disp, acc, stroke, gstroke]), speed_m_s, first)
+    g_rows = (np.array([v.group_stroke_rows[k] for k in groups])[:, :nc] if groups
+              else np.zeros((0, nc)))
+    if road.setup.periodic:
+        # Parseval for every combination r q of the core coordinates at once: with the
+        # weighted cross-spectral matrices S_p = sum_k w_k omega_k^p q_k q_k^H,
+        # var(r q) = r^T S_0 r / N^2 and var of its acceleration r^T S_4 r / N^2
+        weight = _parseval_weights(road)
+        qh = q.conj().T
+        s0 = (q * weight) @ qh
+        s4 = (q * (weight * omega**4)) @ qh
+
+        def rms(r: Array, s: CArray) -> Array:
+            var = np.einsum("ri,ij,rj->r", r, s, r).real
+            return np.asarray(np.sqrt(np.maximum(var, 0.0)) / road.n_fft, dtype=float)
+
+        disp_std = rms(disp_rows, s0)
+        acc_std = rms(acc_r, s4)
+        g_std = rms(g_rows, s0)
+        stroke_std = _std(road, stroke, speed_m_s, first)
+    else:
+        disp = _real_matmul(disp_rows, q)  # (3 n_bodies, F)
+        acc = -(omega * omega) * _real_matmul(acc_r, q)
+        gstroke = _real_matmul(np.ascontiguousarray(g_rows), q)
+        stds = _std(road, np.concatenate([disp, acc, stroke, gstroke]), speed_m_s, first)
+        disp_std = stds[: disp_rows.shape[0]]
+        acc_std = stds[disp_rows.shape[0] : disp_rows.shape[0] + len(acc_rows)]
+        stroke_std = stds[disp_rows.shape[0] + len(acc_rows) :][: v.n_wheels]
+        g_std = stds[disp_rows.shape[0] + len(acc_rows) + v.n_wheels :]
     nb = len(desc.body)
-    disp_std = stds[: 3 * nb].reshape(nb, 3)
-    acc_std = stds[3 * nb : 3 * nb + len(acc_rows)]
-    stroke_std = stds[3 * nb + len(acc_rows) : 3 * nb + len(acc_rows) + v.n_wheels]
-    g_std = stds[3 * nb + len(acc_rows) + v.n_wheels :]
+    disp_std = disp_std.reshape(nb, 3)
     bodies = []
     for i, b in enumerate(desc.body):
         _, pitch, roll = v.body_rows[b.name]

@@ -263,7 +263,8 @@ def test_batch_records_lift_off_and_runs_the_nonlinear_solver(tmp_path: Path) ->
     nl = nonlinear(read_profile(crg), TRUCK, "quarter", 60 / 3.6, histories=False)
     assert rows[dlc].iloc[0] == pytest.approx(nl.dlc[0], rel=1e-9)
     assert nl.lift_off_fraction is not None
-    assert rows[lift].iloc[0] == pytest.approx(nl.lift_off_fraction[0], rel=1e-9) > 0
+    assert rows[lift].iloc[0] == pytest.approx(nl.lift_off_fraction[0], rel=1e-9)
+    assert nl.lift_off_fraction[0] > 0
 
 
 @pytest.mark.filterwarnings("ignore:.*never settle")

@@ -57,6 +57,32 @@ AASHTO load equivalency and ESALs
     contact is one wheel of its own axle whose other wheel is taken to mirror it
     (axle load 2 P_s); ``quarter``, the same with one axle.
 
+Whole vehicles: wheels, axles and axle groups
+    A whole vehicle (:mod:`pitchroll.multibody`, ``model="vehicle"``) has k wheels per
+    axle (k = 1 in the pitch plane, where the one contact carries the whole axle; k = 2 in
+    3-D, left and right). The power-law equivalency of a wheel of static load P_w and
+    damage factor D_w (D1), against the standard 18-kip single axle P_std whose k wheels
+    each carry P_std / k, is
+
+        e_w = (1/k) (k P_w / P_std)^n D_w                                      (D9)
+
+    so a symmetric axle of load P has e = (P / P_std)^n D. An axle's equivalency is its
+    wheels' sum, both sides summed, and the power law sees an axle group as its axles
+    passing one after the other:
+
+        e_a = sum_{w in a} e_w,        e_g = sum_{a in g} e_a                  (D10, D11)
+
+    Axle groups are consecutive axles at most 2.44 m apart, by the one definition of
+    :func:`pitchroll.wim.axle_groups` (two: a tandem, three: a tridem). The AASHTO
+    equivalency of a group takes the Guide's LEF of its static group load with its axle
+    code (L_2 = 1, 2, 3 for single, tandem, triple axles; Appendix D's tables) and carries
+    the dynamic loads over as (D7) does, by the group's power-law ratio:
+
+        ESAL_g = LEF(L_g, L_2) e_g / e_g(D = 1)                                (D12)
+
+    (e_g(D = 1) is e_g with every D_w = 1). With k the same on every axle the ratio
+    equals sum P_w^n D_w / sum P_w^n over the group's wheels, the rule of (D7).
+
 Overweight and load-distribution scenarios
     A fraction phi (``payload_fraction``, default 0.6) of the vehicle's sprung
     mass M_s is taken to be payload. Overloading by a factor F multiplies the
@@ -100,7 +126,7 @@ from pitchroll.result import Result
 from pitchroll.vehicle import Vehicle
 
 Distribution = Literal["uniform", "concentrated", "split"]
-AxleType = Literal["single", "tandem"]
+AxleType = Literal["single", "tandem", "tridem"]
 
 #: Default damage exponent n: the AASHO Road Test's fourth-power law [-].
 DEFAULT_EXPONENT = 4.0
@@ -112,8 +138,11 @@ DISTRIBUTIONS: tuple[str, ...] = tuple(PAYLOAD_BETA)
 DEFAULT_PAYLOAD_FRACTION = 0.6
 #: One kip (1000 lbf) [N], exactly 1000 * 0.45359237 kg * 9.80665 m/s^2.
 KIP_N = 4448.2216152605
-#: AASHTO axle codes L_2 (Eq D4).
-AXLE_CODES: dict[str, int] = {"single": 1, "tandem": 2}
+#: AASHTO axle codes L_2 (Eq D4): 1 single, 2 tandem, 3 triple (tridem) axles, the codes of
+#: the Guide's Appendix D tables (single, tandem and triple axles).
+AXLE_CODES: dict[str, int] = {"single": 1, "tandem": 2, "tridem": 3}
+#: AASHTO axle type of an axle group of 1, 2 or 3 axles.
+GROUP_KINDS: dict[int, str] = {1: "single", 2: "tandem", 3: "tridem"}
 #: Standard axle of the ESAL: an 18-kip single axle [N].
 STANDARD_AXLE_N = 18.0 * KIP_N
 #: Defaults for the LEF: structural number [-] and terminal serviceability [-].
@@ -414,11 +443,48 @@ def weighted_stress_factor(
             rear = np.interp(loc + spacing, x, total[1])
         wsf = (total[0, keep] ** n + rear**n) / (ps[0] ** n + ps[1] ** n)
         return loc, wsf[np.newaxis, :], ("wheel path (both axles)",)
+    if result.model == "vehicle":
+        return _vehicle_wsf(result, total, ps, x, n)
     names = ("left wheel path", "right wheel path") if result.model == "axle" else (
         "wheel path",
     )
     wsf = (total / ps[:, np.newaxis]) ** n
     return x.copy(), np.asarray(wsf, dtype=float), names
+
+
+def _vehicle_wsf(
+    result: Result, total: NDArray[np.float64], ps: NDArray[np.float64],
+    x: NDArray[np.float64], n: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], tuple[str, ...]]:
+    """Eq (D3) for a whole vehicle: per wheel path (profile track) every wheel on it, the
+    wheel at x_w behind axle 1 reaching station y when axle 1 is at y + x_w (as the
+    bicycle's contact 2); the stations passed by every axle within the window."""
+    offsets = np.asarray(result.contact_offset_m, dtype=float)
+    tracks = np.asarray(result.contact_track or (1,) * ps.size, dtype=int)
+    span = float(offsets.max())
+    dx = float(x[1] - x[0]) if x.size > 1 else 1.0
+    keep = x + span <= x[-1] + 1e-9 * dx
+    if np.count_nonzero(keep) < 2:
+        raise OptionError(
+            f"the window ({x[0]:g}-{x[-1]:g} m) is shorter than the vehicle's wheelbase "
+            f"{span:g} m; no road station is passed by every axle"
+        )
+    loc = x[keep]
+    paths = sorted(set(tracks.tolist()))
+    rows = []
+    for t in paths:
+        num = np.zeros(loc.size)
+        for w in np.flatnonzero(tracks == t):
+            shift = offsets[w] / dx
+            if abs(shift - round(shift)) < 1e-9:  # a whole number of samples
+                k = int(round(shift))
+                num += total[w, k : k + loc.size] ** n
+            else:
+                num += np.interp(loc + offsets[w], x, total[w]) ** n
+        rows.append(num / np.sum(ps[tracks == t] ** n))
+    names = (("left wheel path", "right wheel path") if len(paths) == 2
+             else ("wheel path (all axles)",))
+    return loc, np.asarray(rows, dtype=float), names
 
 
 def peak_locations(
@@ -480,6 +546,8 @@ def spatial_damage(
     offset = np.zeros(result.n_contacts)
     if result.model == "bicycle" and result.spacing_m is not None:
         offset[1] = -float(result.spacing_m)
+    if result.model == "vehicle":
+        offset = -np.asarray(result.contact_offset_m, dtype=float)
     i_max = np.argmax(force, axis=-1)
     return SpatialDamage(
         model=result.model,
@@ -511,9 +579,9 @@ def aashto_lef(
     Parameters
     ----------
     axle_load_N : array_like
-        Load of the single axle or of the whole tandem group [N], > 0.
-    axle : {"single", "tandem"}
-        Axle configuration (axle code L_2 = 1 or 2).
+        Load of the single axle or of the whole tandem or tridem group [N], > 0.
+    axle : {"single", "tandem", "tridem"}
+        Axle configuration (axle code L_2 = 1, 2 or 3).
     structural_number : float
         SN of the flexible pavement [-] (inches-based index), > 0; the Guide
         tabulates 1-6.
@@ -528,7 +596,7 @@ def aashto_lef(
         Passes of the 18-kip single axle doing the damage of one pass of this axle [-].
     """
     if axle not in AXLE_CODES:
-        raise OptionError(f"unknown axle type '{axle}'; allowed: single, tandem")
+        raise OptionError(f"unknown axle type '{axle}'; allowed: {', '.join(AXLE_CODES)}")
     sn = float(structural_number)
     pt = float(terminal_serviceability)
     if not (math.isfinite(sn) and sn > 0):
@@ -558,8 +626,13 @@ def aashto_lef(
 
 
 def axle_groups(result: Result) -> tuple[NDArray[np.float64], list[list[int]]]:
-    """Static axle loads [N] and the contacts of each axle (see module docstring, (D7))."""
+    """Static axle loads [N] and the contacts of each axle (see module docstring, (D7));
+    a whole vehicle's axle carries the sum of its wheels (one wheel in the pitch plane, the
+    whole axle; left and right in 3-D)."""
     ps = np.asarray(result.static_load_N, dtype=float)
+    if result.model == "vehicle":
+        _, wheels, _ = vehicle_axles(result)
+        return np.array([ps[w].sum() for w in wheels]), wheels
     if result.model == "axle":
         return np.array([ps.sum()]), [[0, 1]]
     return 2.0 * ps, [[i] for i in range(ps.size)]
@@ -630,6 +703,197 @@ def esal(
     )
 
 
+# --------------------------------------------------------------------------- whole vehicles
+def vehicle_axles(result: Result) -> tuple[list[str], list[list[int]], NDArray[np.float64]]:
+    """A whole vehicle's axles: label (``axle 1`` ...), its wheels (indices into the
+    result's contacts: one in the pitch plane, left and right in 3-D) and its x behind
+    axle 1 [m]."""
+    if result.model != "vehicle":
+        raise OptionError(f"axles by wheel need a whole-vehicle result, got model "
+                          f"{result.model!r}")
+    wheels: dict[str, list[int]] = {}
+    for i, label in enumerate(result.labels):
+        wheels.setdefault(" ".join(label.split()[:2]), []).append(i)
+    offsets = np.asarray(result.contact_offset_m, dtype=float)
+    return list(wheels), list(wheels.values()), np.array([offsets[w[0]] for w in
+                                                           wheels.values()])
+
+
+@dataclass(frozen=True)
+class VehicleEquivalency:
+    """Load equivalency of a whole vehicle per wheel, per axle and per axle group,
+    Eqs (D9)-(D12) (module docstring); static values are those with D = 1.
+
+    Attributes
+    ----------
+    wheel_labels : tuple of str
+    wheel_static, wheel_dynamic : ndarray, shape (n_wheels,)
+        e_w, Eq (D9) [-].
+    axle_labels : tuple of str
+    axle_load_N : ndarray, shape (n_axles,)
+        Static axle loads, both sides summed [N].
+    axle_static, axle_dynamic : ndarray, shape (n_axles,)
+        e_a = sum of its wheels' e_w, Eq (D10) [-].
+    group_names : tuple of str
+        ``axle 1``, ``tandem (axles 3-4)``, ``tridem (axles 3-5)`` ...
+    group_kinds : tuple of str
+        ``single``, ``tandem``, ``tridem`` (or ``k-axle group``, no AASHTO code).
+    group_axles : tuple of tuple of int
+        The axles (0-based) of each group: :func:`pitchroll.wim.axle_groups`.
+    group_load_N : ndarray, shape (n_groups,)
+        Static group loads [N].
+    group_power_static, group_power_dynamic : ndarray, shape (n_groups,)
+        e_g = sum of its axles' e_a, Eq (D11) [-].
+    group_lef : ndarray, shape (n_groups,)
+        AASHTO LEF of the static group load with its axle code, Eq (D4) [-] (NaN for a
+        group of more than three axles).
+    group_esal_dynamic : ndarray, shape (n_groups,)
+        LEF x e_g / e_g(static), Eq (D12) [-].
+    """
+
+    wheel_labels: tuple[str, ...]
+    wheel_static: NDArray[np.float64]
+    wheel_dynamic: NDArray[np.float64]
+    axle_labels: tuple[str, ...]
+    axle_load_N: NDArray[np.float64]
+    axle_static: NDArray[np.float64]
+    axle_dynamic: NDArray[np.float64]
+    group_names: tuple[str, ...]
+    group_kinds: tuple[str, ...]
+    group_axles: tuple[tuple[int, ...], ...]
+    group_load_N: NDArray[np.float64]
+    group_power_static: NDArray[np.float64]
+    group_power_dynamic: NDArray[np.float64]
+    group_lef: NDArray[np.float64]
+    group_esal_dynamic: NDArray[np.float64]
+
+    @property
+    def esal_static(self) -> float:
+        """ESALs of one pass by axle groups (tandem and tridem LEFs), static loads [-]."""
+        return float(np.sum(self.group_lef))
+
+    @property
+    def esal_dynamic(self) -> float:
+        """ESALs of one pass by axle groups with the dynamic loads, Eq (D12) [-]."""
+        return float(np.sum(self.group_esal_dynamic))
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready values (SI; NaN as None)."""
+        def clean(a: NDArray[np.float64]) -> list[float | None]:
+            return [float(v) if math.isfinite(v) else None for v in a]
+
+        return {
+            "wheels": list(self.wheel_labels),
+            "wheel_equivalency_static": clean(self.wheel_static),
+            "wheel_equivalency_dynamic": clean(self.wheel_dynamic),
+            "axles": list(self.axle_labels),
+            "axle_load_N": clean(self.axle_load_N),
+            "axle_equivalency_static": clean(self.axle_static),
+            "axle_equivalency_dynamic": clean(self.axle_dynamic),
+            "groups": [
+                {"name": name, "kind": kind, "axles": [a + 1 for a in axles],
+                 "load_N": float(load), "equivalency_static": float(ps),
+                 "equivalency_dynamic": float(pd), "lef": float(lef) if math.isfinite(lef)
+                 else None, "esal_dynamic": float(ed) if math.isfinite(ed) else None}
+                for name, kind, axles, load, ps, pd, lef, ed in zip(
+                    self.group_names, self.group_kinds, self.group_axles, self.group_load_N,
+                    self.group_power_static, self.group_power_dynamic, self.group_lef,
+                    self.group_esal_dynamic, strict=True)
+            ],
+            "esal_groups_static": self.esal_static,
+            "esal_groups_dynamic": self.esal_dynamic,
+        }
+
+    def table(self) -> str:
+        """Per axle and per group, fixed width."""
+        lines = [f"{'axle':>8}  {'static load [N]':>15}  {'equiv static':>12}  "
+                 f"{'equiv dyn':>10}  {'dyn/static':>10}"]
+        for i, label in enumerate(self.axle_labels):
+            lines.append(f"{label:>8}  {self.axle_load_N[i]:>15.1f}  "
+                         f"{self.axle_static[i]:>12.4f}  {self.axle_dynamic[i]:>10.4f}  "
+                         f"{self.axle_dynamic[i] / self.axle_static[i]:>10.4f}")
+        lines.append("")
+        lines.append(f"{'group':>22}  {'load [N]':>10}  {'equiv static':>12}  "
+                     f"{'equiv dyn':>10}  {'AASHTO LEF':>10}  {'ESAL dyn':>9}")
+        for g, name in enumerate(self.group_names):
+            lines.append(f"{name:>22}  {self.group_load_N[g]:>10.1f}  "
+                         f"{self.group_power_static[g]:>12.4f}  "
+                         f"{self.group_power_dynamic[g]:>10.4f}  "
+                         f"{self.group_lef[g]:>10.4f}  {self.group_esal_dynamic[g]:>9.4f}")
+        lines.append(
+            "equiv: (1/k)(k P/P_std)^n per wheel, k wheels per axle, P_std the 18-kip axle "
+            "(Eq D9), summed per axle (D10) and group (D11); groups: axles at most "
+            "2.44 m apart (pitchroll.wim); ESAL dyn = LEF(group load) x dyn/static (D12)")
+        lines.append(f"ESAL per pass by axle groups: static {self.esal_static:.4f}, "
+                     f"dynamic {self.esal_dynamic:.4f}")
+        return "\n".join(lines)
+
+
+def vehicle_equivalency(
+    result: Result,
+    factors: DamageFactors,
+    structural_number: float = DEFAULT_STRUCTURAL_NUMBER,
+    terminal_serviceability: float = DEFAULT_TERMINAL_SERVICEABILITY,
+) -> VehicleEquivalency:
+    """Equivalency per wheel, axle and axle group of a whole vehicle, Eqs (D9)-(D12).
+
+    Parameters
+    ----------
+    result : Result
+        A whole-vehicle result (``model="vehicle"``).
+    factors : DamageFactors
+        From :func:`damage_factors` of the same result.
+    structural_number : float
+        SN [-].
+    terminal_serviceability : float
+        p_t [-].
+    """
+    from pitchroll.wim import axle_groups as groups_by_spacing  # the one definition
+
+    labels, wheels, x_axle = vehicle_axles(result)
+    n = factors.exponent
+    ps = factors.static_load_N
+    k = np.zeros(ps.size)
+    for w in wheels:
+        k[w] = len(w)
+    base = (k * ps / STANDARD_AXLE_N) ** n / k  # Eq (D9) with D = 1
+    wheel_static, wheel_dynamic = base, base * factors.dynamic
+    axle_load = np.array([ps[w].sum() for w in wheels])
+    axle_static = np.array([wheel_static[w].sum() for w in wheels])  # Eq (D10)
+    axle_dynamic = np.array([wheel_dynamic[w].sum() for w in wheels])
+    groups = groups_by_spacing([float(v) for v in x_axle])
+    names, kinds, loads, gs, gd, lef = [], [], [], [], [], []
+    for g in groups:
+        kind = GROUP_KINDS.get(len(g), f"{len(g)}-axle group")
+        names.append(labels[g[0]] if len(g) == 1
+                     else f"{kind} (axles {g[0] + 1}-{g[-1] + 1})")
+        kinds.append(kind)
+        loads.append(float(axle_load[g].sum()))
+        gs.append(float(axle_static[g].sum()))  # Eq (D11)
+        gd.append(float(axle_dynamic[g].sum()))
+        lef.append(float(aashto_lef(loads[-1], kind, structural_number,  # type: ignore[arg-type]
+                                    terminal_serviceability)) if kind in AXLE_CODES
+                   else math.nan)
+    g_static, g_dynamic, g_lef = np.array(gs), np.array(gd), np.array(lef)
+    return VehicleEquivalency(
+        wheel_labels=tuple(result.labels),
+        wheel_static=wheel_static,
+        wheel_dynamic=wheel_dynamic,
+        axle_labels=tuple(labels),
+        axle_load_N=axle_load,
+        axle_static=axle_static,
+        axle_dynamic=axle_dynamic,
+        group_names=tuple(names),
+        group_kinds=tuple(kinds),
+        group_axles=tuple(tuple(g) for g in groups),
+        group_load_N=np.array(loads),
+        group_power_static=g_static,
+        group_power_dynamic=g_dynamic,
+        group_lef=g_lef,
+        group_esal_dynamic=g_lef * g_dynamic / g_static,  # Eq (D12)
+    )
+
+
 # --------------------------------------------------------------------------- assessment
 @dataclass(frozen=True)
 class DamageAssessment:
@@ -639,6 +903,7 @@ class DamageAssessment:
     factors: DamageFactors
     spatial: SpatialDamage
     esal: EsalEstimate
+    equivalency: VehicleEquivalency | None = None  # whole vehicles only
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready values (SI)."""
@@ -650,9 +915,10 @@ class DamageAssessment:
             "speed_kmh": self.result.speed_m_s * 3.6,
             "spacing_m": self.result.spacing_m,
             # None where it cannot matter (the quarter car): docs/nomenclature.md
-            "beta": None if self.result.model == "quarter" else self.result.vehicle.beta,
+            "beta": getattr(self.result.vehicle, "beta", None)
+            if self.result.model != "quarter" else None,
             "contacts": list(self.result.labels),
-            "sprung_mass_kg": self.result.vehicle.sprung_mass,
+            "sprung_mass_kg": getattr(self.result.vehicle, "sprung_mass", None),
             "exponent": f.exponent,
             "static_load_N": f.static_load_N.tolist(),
             "dlc": f.dlc.tolist(),
@@ -674,29 +940,33 @@ class DamageAssessment:
             "terminal_serviceability": e.terminal_serviceability,
             "esal_static": e.static,
             "esal_dynamic": e.dynamic,
+            **({} if self.equivalency is None else self.equivalency.to_dict()),
         }
 
     def table(self) -> str:
         """A readable fixed-width summary."""
         f, s, e = self.factors, self.spatial, self.esal
+        wid = max(7, *(len(c) for c in self.result.labels))
         lines = [
             f"profile   {self.result.source}",
             f"model     {self.result.model}, speed {self.result.speed_m_s * 3.6:.1f} km/h"
             + (f", spacing {self.result.spacing_m:g} m" if self.result.spacing_m else ""),
-            f"vehicle   {self.result.vehicle.name}: sprung mass "
-            f"{self.result.vehicle.sprung_mass:.1f} kg"
-            + ("" if self.result.model == "quarter"
-               else f", beta {self.result.vehicle.beta:.4g}"),
+            (f"vehicle   {self.result.vehicle.name}: {self.result.n_contacts} wheels, weight "
+             f"{self.result.vehicle.weight_N:.1f} N" if self.result.model == "vehicle" else
+             f"vehicle   {self.result.vehicle.name}: sprung mass "
+             f"{self.result.vehicle.sprung_mass:.1f} kg"
+             + ("" if self.result.model == "quarter"
+                else f", beta {self.result.vehicle.beta:.4g}")),
             f"exponent  n = {f.exponent:g}",
             "",
-            f"{'contact':>7}  {'static load [N]':>15}  {'DLC [-]':>8}  {'D dyn [-]':>9}  "
+            f"{'contact':>{wid}}  {'static load [N]':>15}  {'DLC [-]':>8}  {'D dyn [-]':>9}  "
             f"{'D Gauss [-]':>11}  {'lift-off [-]':>12}  {'F95 [N]':>9}  {'max P [N]':>10}  "
             f"{'at [m]':>8}",
         ]
         labels = self.result.labels
         for i in range(f.static_load_N.size):
             lines.append(
-                f"{labels[i]:>7}  {f.static_load_N[i]:>15.1f}  {f.dlc[i]:>8.4f}  "
+                f"{labels[i]:>{wid}}  {f.static_load_N[i]:>15.1f}  {f.dlc[i]:>8.4f}  "
                 f"{f.dynamic[i]:>9.4f}  {f.gaussian[i]:>11.4f}  "
                 f"{f.lift_off_fraction[i]:>12.4f}  {s.p95_dynamic_load_N[i]:>9.1f}  "
                 f"{s.max_load_N[i]:>10.1f}  {s.max_load_at_m[i]:>8.2f}"
@@ -723,7 +993,10 @@ class DamageAssessment:
             f"ESAL per pass (AASHTO 1993 flexible, SN {e.structural_number:g}, "
             f"p_t {e.terminal_serviceability:g}): static {e.static:.4f}, "
             f"dynamic {e.dynamic:.4f}"
+            + (" (every axle a single axle)" if self.equivalency is not None else "")
         )
+        if self.equivalency is not None:
+            lines += ["", self.equivalency.table()]
         return "\n".join(lines)
 
 
@@ -740,6 +1013,9 @@ def assess(
         factors=factors,
         spatial=spatial_damage(result, exponent),
         esal=esal(result, factors, structural_number, terminal_serviceability),
+        equivalency=(vehicle_equivalency(result, factors, structural_number,
+                                         terminal_serviceability)
+                     if result.model == "vehicle" else None),
     )
 
 

@@ -126,7 +126,7 @@ from pitchroll.result import Result
 from pitchroll.vehicle import Vehicle
 
 Distribution = Literal["uniform", "concentrated", "split"]
-AxleType = Literal["single", "tandem", "tridem"]
+AxleType = Literal["single", "tandem", "triple"]
 
 #: Default damage exponent n: the AASHO Road Test's fourth-power law [-].
 DEFAULT_EXPONENT = 4.0
@@ -140,9 +140,10 @@ DEFAULT_PAYLOAD_FRACTION = 0.6
 KIP_N = 4448.2216152605
 #: AASHTO axle codes L_2 (Eq D4): 1 single, 2 tandem, 3 triple (tridem) axles, the codes of
 #: the Guide's Appendix D tables (single, tandem and triple axles).
-AXLE_CODES: dict[str, int] = {"single": 1, "tandem": 2, "tridem": 3}
-#: AASHTO axle type of an axle group of 1, 2 or 3 axles.
+AXLE_CODES: dict[str, int] = {"single": 1, "tandem": 2, "triple": 3}
+#: Name of an axle group of 1, 2 or 3 axles, and its AASHTO axle type.
 GROUP_KINDS: dict[int, str] = {1: "single", 2: "tandem", 3: "tridem"}
+GROUP_AXLE_TYPE: dict[str, str] = {"single": "single", "tandem": "tandem", "tridem": "triple"}
 #: Standard axle of the ESAL: an 18-kip single axle [N].
 STANDARD_AXLE_N = 18.0 * KIP_N
 #: Defaults for the LEF: structural number [-] and terminal serviceability [-].
@@ -580,7 +581,7 @@ def aashto_lef(
     ----------
     axle_load_N : array_like
         Load of the single axle or of the whole tandem or tridem group [N], > 0.
-    axle : {"single", "tandem", "tridem"}
+    axle : {"single", "tandem", "triple"}
         Axle configuration (axle code L_2 = 1, 2 or 3).
     structural_number : float
         SN of the flexible pavement [-] (inches-based index), > 0; the Guide
@@ -871,9 +872,10 @@ def vehicle_equivalency(
         loads.append(float(axle_load[g].sum()))
         gs.append(float(axle_static[g].sum()))  # Eq (D11)
         gd.append(float(axle_dynamic[g].sum()))
-        lef.append(float(aashto_lef(loads[-1], kind, structural_number,  # type: ignore[arg-type]
-                                    terminal_serviceability)) if kind in AXLE_CODES
-                   else math.nan)
+        axle_type = GROUP_AXLE_TYPE.get(kind)
+        lef.append(float(aashto_lef(loads[-1], axle_type,  # type: ignore[arg-type]
+                                    structural_number, terminal_serviceability))
+                   if axle_type is not None else math.nan)
     g_static, g_dynamic, g_lef = np.array(gs), np.array(gd), np.array(lef)
     return VehicleEquivalency(
         wheel_labels=tuple(result.labels),

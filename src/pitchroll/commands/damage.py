@@ -11,12 +11,12 @@ from pitchroll.commands._common import (
     emit_json,
     handle_errors,
     load_vehicle_with_overrides,
-    model_options,
     profile_options,
     read_profile_file,
     refuse_inapplicable,
     resolve_spacing,
     speed_m_s,
+    vehicle_model_options,
     vehicle_options,
 )
 from pitchroll.errors import OptionError
@@ -42,7 +42,7 @@ def _check_plot_path(path: str) -> None:
 @click.command("damage")
 @click.argument("profile", type=click.Path(dir_okay=True))
 @vehicle_options
-@model_options
+@vehicle_model_options
 @click.option(
     "--exponent", type=float, default=4.0, show_default=True,
     help="Damage exponent n [-], > 0 (4: AASHO fourth-power law).",
@@ -79,7 +79,7 @@ def command(
     vehicle_spec: str,
     alpha: float | None,
     beta: float | None,
-    model: str,
+    model: str | None,
     speed_kmh: str,
     spacing: float | None,
     exponent: float,
@@ -96,7 +96,9 @@ def command(
     """Pavement damage (power law, Cebon's weighted stress factor, AASHTO ESALs) on PROFILE.
 
     The damage is also computed at the legal load (payload factor 1, same
-    distribution) and the dynamic ESALs are compared with it.
+    distribution) and the dynamic ESALs are compared with it. A whole vehicle (``--model
+    vehicle``, or a whole-vehicle file or preset) gets the equivalency per wheel, per axle
+    and per axle group (tandem, tridem) besides.
     """
     try:
         speed = speed_m_s(speed_kmh)
@@ -106,13 +108,34 @@ def command(
     _positive(payload_factor, "--payload-factor", "a number")
     if not (math.isfinite(payload_fraction) and 0 <= payload_fraction < 1):
         raise OptionError(f"option --payload-fraction must lie in [0, 1), got {payload_fraction!r}")
-    refuse_inapplicable(model, beta=beta, distribution=distribution)
-    spacing_m = resolve_spacing(model, spacing)
+    from pitchroll.commands.vehicle_analyze import wants_whole_vehicle
+
+    whole = wants_whole_vehicle(model, vehicle_spec)
+    if whole:
+        for option, value in (("--alpha", alpha), ("--beta", beta), ("--spacing", spacing),
+                              ("--distribution", distribution)):
+            if value is not None:
+                raise OptionError(f"{option} does not apply to a whole vehicle: its geometry "
+                                  "and masses are in the vehicle file")
+        if payload_factor != 1.0:
+            raise OptionError("--payload-factor does not apply to a whole vehicle yet: "
+                              "change the bodies' masses (sweep --set body.N.mass=...)")
+    elif model is None:
+        raise OptionError("--model is required for a two-contact vehicle: axle (roll), "
+                          "bicycle (pitch) or quarter; vehicle for a whole vehicle")
+    else:
+        refuse_inapplicable(model, beta=beta, distribution=distribution)
+    spacing_m = None if whole or model is None else resolve_spacing(model, spacing)
     if plot_path is not None:
         _check_plot_path(plot_path)
     from pitchroll.export import check_outputs
 
     check_outputs([("--plot", plot_path)], inputs=[profile])
+    if whole:
+        _whole_vehicle(profile, vehicle_spec, speed, boundary, exponent, structural_number,
+                       terminal_serviceability, as_json, plot_path, units)
+        return
+    assert model is not None
     vehicle = load_vehicle_with_overrides(vehicle_spec, alpha, beta)
     road = read_profile_file(profile, units)
 
@@ -140,3 +163,28 @@ def command(
                 f"ESAL dynamic {result.legal.esal.dynamic:.4f}; "
                 f"this load: {result.esal_ratio:.3f} x legal"
             )
+
+
+def _whole_vehicle(profile: str, vehicle_spec: str, speed: float, boundary: str,
+                   exponent: float, structural_number: float, terminal_serviceability: float,
+                   as_json: bool, plot_path: str | None, units: str | None) -> None:
+    """``damage`` of a whole vehicle: per wheel, per axle and per axle group."""
+    from pitchroll import damage, multibody
+    from pitchroll.assembly import assemble, load_whole_vehicle
+
+    vehicle = assemble(load_whole_vehicle(vehicle_spec))
+    ctx = click.get_current_context(silent=True)
+    footprint = ctx.meta.get("pitchroll.footprint") if ctx is not None else None
+    road = read_profile_file(profile, units)
+    result = multibody.analyze(road, vehicle, speed, boundary=boundary, footprint_m=footprint,
+                               histories=True)
+    assessment = damage.assess(result, exponent, structural_number, terminal_serviceability)
+    if plot_path is not None:
+        from pitchroll.plots import damage_figure, save_figure
+
+        figure = damage_figure(assessment.spatial, labels=result.labels)
+        save_figure(figure, plot_path, dpi=120)
+    if as_json:
+        emit_json(assessment.to_dict())
+    else:
+        click.echo(assessment.table())

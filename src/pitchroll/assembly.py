@@ -77,7 +77,7 @@ def _number(minimum: float, strict: bool, upper: float = 1e12) -> Any:
         _reject_bool(value)
         x = float(value)
         if not math.isfinite(x) or abs(x) > upper:
-            raise ValueError(f"must be a finite number of plausible size, got {value!r}")
+            raise ValueError(f"must be a finite number, at most {upper:g} in size, got {value!r}")
         if x < minimum or (strict and x == minimum):
             raise ValueError(f"must be {sign} {minimum:g}, got {value!r}")
         return x

@@ -122,8 +122,10 @@ class BatchParameters:
 
     Parameters
     ----------
-    vehicle : Vehicle
-    model : {"axle", "bicycle", "quarter"}
+    vehicle : Vehicle or pitchroll.assembly.WholeVehicle
+        A two-contact vehicle, or a whole vehicle's description (``model="vehicle"``; an
+        assembled one is taken by its description), recorded in run.json for resume.
+    model : {"axle", "bicycle", "quarter", "vehicle"}
     speed_m_s : float
         Speed [m/s], > 0.
     spacing_m : float, optional
@@ -145,7 +147,7 @@ class BatchParameters:
         ``nonlinear``: tires that cannot pull (:mod:`pitchroll.nonlinear`).
     """
 
-    vehicle: Vehicle
+    vehicle: Vehicle | Any  # Any: a WholeVehicle for model "vehicle"
     model: str
     speed_m_s: float
     spacing_m: float | None = None
@@ -161,12 +163,33 @@ class BatchParameters:
     def __post_init__(self) -> None:
         from pitchroll.boundary import check_options
 
-        check_options(self.model, self.boundary, self.speed_m_s, self.spacing_m)
+        if self.model == "vehicle":  # a whole vehicle (pitchroll.multibody)
+            from pitchroll.assembly import AssembledVehicle, WholeVehicle
+
+            if isinstance(self.vehicle, AssembledVehicle):
+                object.__setattr__(self, "vehicle", self.vehicle.description)
+            if not isinstance(self.vehicle, WholeVehicle):
+                raise OptionError("batch model 'vehicle' needs a whole vehicle ([[vehicle.body]]"
+                                  " and [[vehicle.axle]] tables, or a preset such as "
+                                  "vbi2d-2a3-3d)")
+            check_options("quarter", self.boundary, self.speed_m_s, self.spacing_m)
+        else:
+            check_options(self.model, self.boundary, self.speed_m_s, self.spacing_m)
         if self.solver not in ("spectral", "nonlinear"):
             raise OptionError(
                 f"batch solver must be spectral or nonlinear, got {self.solver!r}")
         if self.spikes not in ("keep", "remove"):
             raise OptionError(f"batch spikes must be keep or remove, got {self.spikes!r}")
+
+    @property
+    def contact_labels(self) -> tuple[str, ...]:
+        """The label of each contact: the model's (``left``, ``front`` ...) or a whole
+        vehicle's wheels (``axle 1 left`` ...)."""
+        from pitchroll.result import CONTACT_LABELS
+
+        if self.model == "vehicle":
+            return _wheel_labels(self.vehicle)
+        return CONTACT_LABELS.get(self.model, ())
 
     def to_dict(self) -> dict[str, Any]:
         """The parameters as JSON-ready values (SI; speed also in km/h)."""
@@ -214,6 +237,13 @@ class BatchParameters:
                 now = "none" if a is None else f"{a * scale:g} {unit}"
                 out.append(f"{name} {there} there, {now} now")
         return out
+
+
+def _wheel_labels(description: Any) -> tuple[str, ...]:
+    """A whole vehicle's wheel labels, as :func:`pitchroll.assembly.assemble` gives them."""
+    from pitchroll.assembly import assemble
+
+    return tuple(assemble(description).wheel_labels)
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -350,10 +380,19 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
         from pitchroll.nonlinear import simulate as solve
     with warnings.catch_warnings():  # recorded in the row (lift-off, band) instead
         warnings.simplefilter("ignore")
-        result = solve(
-            profile, params.vehicle, params.model, params.speed_m_s,
-            spacing_m=params.spacing_m, boundary=params.boundary, histories=False,
-        )
+        if params.model == "vehicle":  # a whole vehicle: one row per wheel
+            from pitchroll import multibody
+            from pitchroll.nonlinear import simulate_vehicle
+
+            whole = multibody.analyze if params.solver == "spectral" else simulate_vehicle
+            description: Any = params.vehicle  # a WholeVehicle (checked in __post_init__)
+            result = whole(profile, description, params.speed_m_s,
+                           boundary=params.boundary, histories=False)
+        else:
+            result = solve(
+                profile, params.vehicle, params.model, params.speed_m_s,
+                spacing_m=params.spacing_m, boundary=params.boundary, histories=False,
+            )
     lift = result.lift_off_fraction
     iri_left, iri_right = whole_profile_iri(profile)
     return [
@@ -677,7 +716,8 @@ class OutputFolder:
         err = pd.DataFrame([errors[f] | {"profile": shown(f)} for f in sorted(errors)],
                            columns=list(ERROR_COLUMNS))
         with atomic_path(self.path / "results.csv") as tmp:
-            csv_table(table, self.params.model).to_csv(tmp, index=False)
+            csv_table(table, self.params.model, self.params.contact_labels).to_csv(
+                tmp, index=False)
         with atomic_path(self.path / "results.parquet") as tmp:
             table.to_parquet(tmp, index=False)
         with atomic_path(self.path / "errors.csv") as tmp:
@@ -685,15 +725,17 @@ class OutputFolder:
         return len(results), len(errors)
 
 
-def csv_table(table: Any, model: str) -> Any:
+def csv_table(table: Any, model: str, labels: Sequence[str] | None = None) -> Any:
     """The results as ``results.csv`` holds them: the glossary's CSV names
     (``docs/nomenclature.md``): units as column suffixes (``rdf_std_N_per_s``,
     ``static_load_N``, ``iri_left_m_per_km``) and the contacts by label (``left``,
-    ``front``, ``wheel``); ``results.parquet`` keeps the bare keys and contact numbers."""
+    ``front``, ``wheel``; a whole vehicle's ``axle 1 left`` ... given as `labels`);
+    ``results.parquet`` keeps the bare keys and contact numbers."""
     from pitchroll.names import column_name
     from pitchroll.result import CONTACT_LABELS
 
-    labels = CONTACT_LABELS.get(model, ())
+    if labels is None:
+        labels = CONTACT_LABELS.get(model, ())
     out = table.copy()
     out["contact"] = [labels[c - 1] if 0 < c <= len(labels) else f"contact {c}"
                       for c in out["contact"]]

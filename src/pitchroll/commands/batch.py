@@ -10,7 +10,6 @@ import click
 from pitchroll.commands._common import (
     handle_errors,
     load_vehicle_with_overrides,
-    model_options,
     profile_options,
     quiet_option,
     resolve_spacing,
@@ -18,13 +17,14 @@ from pitchroll.commands._common import (
     solver_option,
     speed_m_s,
     vehicle_file_option,
+    vehicle_model_options,
 )
 
 
 @click.command("batch")
 @click.argument("inputs", nargs=-1, required=True)
 @vehicle_file_option
-@model_options
+@vehicle_model_options
 @click.option(
     "--out", "outdir", required=True,
     help="Output folder: results.csv/.parquet, errors.csv, run.json, parts/ (resumable).",
@@ -51,7 +51,7 @@ from pitchroll.commands._common import (
 def command(
     inputs: tuple[str, ...],
     vehicle_spec: str,
-    model: str,
+    model: str | None,
     speed_kmh: str,
     spacing: float | None,
     boundary: str,
@@ -68,15 +68,27 @@ def command(
     """Analyse every profile in INPUTS (files, folders, glob patterns) into --out.
 
     Rerunning into the same --out skips the profiles already done. For large runs
-    read results.parquet.
+    read results.parquet. A whole vehicle (--model vehicle, or a whole-vehicle file or
+    preset) gives one row per wheel (axle 1 left, ...).
     """
     from pitchroll import batch
+    from pitchroll.commands.vehicle_analyze import wants_whole_vehicle
 
     speed = speed_m_s(speed_kmh)
-    spacing = resolve_spacing(model, spacing)
-    timeout = batch.check_timeout(timeout_s)
-    vehicle = load_vehicle_with_overrides(vehicle_spec)
     meta = click.get_current_context().meta
+    vehicle: Any
+    if wants_whole_vehicle(model, vehicle_spec):
+        model = "vehicle"
+        vehicle = _whole_vehicle(vehicle_spec, spacing, meta.get("pitchroll.footprint"))
+    elif model is None:
+        from pitchroll.errors import OptionError
+
+        raise OptionError("--model is required for a two-contact vehicle: axle (roll), "
+                          "bicycle (pitch) or quarter; vehicle for a whole vehicle")
+    else:
+        spacing = resolve_spacing(model, spacing)
+        vehicle = load_vehicle_with_overrides(vehicle_spec)
+    timeout = batch.check_timeout(timeout_s)
     params = batch.BatchParameters(
         vehicle, model, speed, spacing, boundary,
         units=units,
@@ -118,6 +130,23 @@ def command(
             err=True,
         )
     _say_lift_off(summary, solver)
+
+
+def _whole_vehicle(spec: str, spacing: float | None, footprint_m: float | None) -> Any:
+    """The whole vehicle's description, ``--footprint`` put into every axle (so that
+    run.json records it with the vehicle)."""
+    from pitchroll.assembly import load_whole_vehicle
+    from pitchroll.errors import OptionError
+
+    if spacing is not None:
+        raise OptionError("--spacing does not apply to a whole vehicle: its axles' x are in "
+                          "the vehicle file")
+    description = load_whole_vehicle(spec)
+    if footprint_m is not None:
+        axles = [a.model_copy(update={"tire_footprint": float(footprint_m)})
+                 for a in description.axle]
+        description = description.model_copy(update={"axle": axles})
+    return description
 
 
 def _say_lift_off(summary: Any, solver: str) -> None:

@@ -143,3 +143,23 @@ def test_sweep_bad_field(tmp_path: Path) -> None:
                           "--speed", "80", "--set", "axle.9.tire_stiffness=1e6,2e6"])
     assert code == 2 and out == ""
     assert err.startswith("pitchroll: error: --set axle.9.tire_stiffness") and "axle 9" in err
+
+
+def test_nonlinear_solver_takes_whole_vehicles(tmp_path: Path) -> None:
+    # no wheel leaves this smooth road: the nonlinear solver equals the linear one
+    road = csv_road(tmp_path / "road.csv", tracks=1, n=2000)
+    args = ["analyze", str(road), "--vehicle", "single-unit-2axle", "--speed", "60", "--json",
+            "--boundary", "periodic"]
+    code, out, err = run(args)
+    assert code == 2 and "two tracks" in err  # a 3-D preset on one track
+    road2 = csv_road(tmp_path / "road2.csv", n=2000)
+    code, out, err = run(["analyze", str(road2), "--vehicle", "single-unit-2axle", "--speed",
+                          "60", "--json", "--boundary", "periodic"])
+    assert code == 0, err
+    linear = json.loads(out)
+    code, out, err = run(["analyze", str(road2), "--vehicle", "single-unit-2axle", "--speed",
+                          "60", "--json", "--boundary", "periodic", "--solver", "nonlinear"])
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["solver"] == "nonlinear" and data["wheels"] == linear["wheels"]
+    assert np.allclose(data["dlc"], linear["dlc"], rtol=1e-3)

@@ -57,11 +57,6 @@ def command(
     from pitchroll.commands import vehicle_analyze
 
     if vehicle_analyze.wants_whole_vehicle(model, vehicle_spec):
-        if solver == "nonlinear":
-            from pitchroll.errors import OptionError
-
-            raise OptionError("--solver nonlinear does not take whole vehicles yet; use "
-                              "spectral or time-domain")
         vehicle_analyze.run(profile, vehicle_spec, speed, alpha=alpha, beta=beta,
                             spacing=spacing, boundary=boundary, lead_in_m=lead_in_m,
                             solver=solver, as_json=as_json, histories_path=histories_path,

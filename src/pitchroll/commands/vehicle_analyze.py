@@ -70,6 +70,10 @@ def run(
                                   footprint_m=footprint, histories=histories_path is not None)
     if solver == "spectral":
         result = multibody.analyze(road, vehicle, speed_m_s, **kwargs)
+    elif solver == "nonlinear":  # wheel lift-off: tires that cannot pull
+        from pitchroll.nonlinear import simulate_vehicle
+
+        result = simulate_vehicle(road, vehicle, speed_m_s, **kwargs)
     else:
         result = multibody.simulate(road, vehicle, speed_m_s, **kwargs)
     if histories_path is not None:

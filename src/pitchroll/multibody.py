@@ -17,8 +17,10 @@ and the bodies and beams (the core, a few coordinates) solve
     [K_0 + i w C_0 - w^2 M_0 + sum_j e_j p_j p_j^T + sum_d t_d p_d p_d^T] q
         = sum_j g_j Z_j p_j + sum_d t_d Z_d p_d
 
-(d: wheels riding directly on a beam), batched over frequencies. The pavement force is
-``F_j = t_j (Z_j - u_j)`` (``t_d (Z_d - p_d q)``). The generic solve of the whole
+(d: wheels riding directly on a beam), batched over frequencies in cache-sized blocks. The
+pavement force is ``F_j = t_j (Z_j - u_j) = a_j Z_j - g_j p_j q`` with
+``a_j = t_j (s_j - w^2 m_j) / d_j`` (``t_d (Z_d - p_d q)`` on a beam); body outputs on the
+periodic boundaries follow from the weighted cross-spectral matrices of q (:func:`body_outputs`). The generic solve of the whole
 ``(K + i w C - w^2 M) q = (Kz + i w Cz) Z`` (:func:`generic_force_spectra`) is the
 independent check and the benchmark's baseline.
 
@@ -123,8 +125,12 @@ def pad_samples(vehicles: Sequence[AssembledVehicle], speed_m_s: float, dx_m: fl
     dist = bnd.PAD_TIME_S * speed_m_s
     for v in vehicles:
         rate = v.slowest_decay_rate
-        if rate > 0:
-            dist = max(dist, speed_m_s * math.log(1.0 / bnd.PAD_DECAY) / rate)
+        if rate <= 0:
+            raise OptionError(
+                f"the vehicle '{v.name}' has an undamped mode (all damping zero?): its response "
+                "from rest never dies out; use boundary 'periodic' or 'closed'"
+            )
+        dist = max(dist, speed_m_s * math.log(1.0 / bnd.PAD_DECAY) / rate)
     x_max = max(float(v.wheel_x_m.max()) for v in vehicles)
     return int(math.ceil((dist + x_max + bnd.RAMP_M) / dx_m)) + 4
 

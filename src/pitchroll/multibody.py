@@ -20,9 +20,10 @@ and the bodies and beams (the core, a few coordinates) solve
 (d: wheels riding directly on a beam), batched over frequencies in cache-sized blocks. The
 pavement force is ``F_j = t_j (Z_j - u_j) = a_j Z_j - g_j p_j q`` with
 ``a_j = t_j (s_j - w^2 m_j) / d_j`` (``t_d (Z_d - p_d q)`` on a beam); body outputs on the
-periodic boundaries follow from the weighted cross-spectral matrices of q (:func:`body_outputs`). The generic solve of the whole
-``(K + i w C - w^2 M) q = (Kz + i w Cz) Z`` (:func:`generic_force_spectra`) is the
-independent check and the benchmark's baseline.
+periodic boundaries follow from the weighted cross-spectral matrices of q
+(:func:`body_outputs`). The generic solve of the whole ``(K + i w C - w^2 M) q =
+(Kz + i w Cz) Z`` (:func:`generic_force_spectra`) is the independent check and the
+benchmark's baseline.
 
 Boundaries and statistics are those of the two-contact models (:mod:`pitchroll.boundary`,
 :func:`pitchroll.spectral.statistics`). For ``lead-in`` the lead-in adds the last wheel's

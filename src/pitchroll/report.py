@@ -10,6 +10,11 @@ quarter car), then writes into one folder
 * one CSV per figure with the data drawn (units in the column names), plus
   ``roughness.csv`` and ``statistics.csv`` with the tables.
 
+Whole vehicles (:mod:`pitchroll.multibody`; the vehicle itself, or ``whole_vehicles``
+beside a two-contact one) get the section "A whole truck" (:mod:`pitchroll.vehicle_report`):
+per road a wheel-by-wheel table (``vehicle_statistics.csv``) and the DLC per axle. When the
+vehicle is a whole vehicle the two-contact models are left out (roughness stays).
+
 The folder is written atomically: everything goes into a temporary folder beside the
 target, which is moved into place only when the whole report succeeded
 (:func:`pitchroll.export.publish_folder`). A failed run leaves no trace. An existing
@@ -77,6 +82,8 @@ class RoadReport:
     waviness: tuple[float, ...] | None = None
     results: dict[str, Result] = field(default_factory=dict)
     nonlinear: dict[str, Result] = field(default_factory=dict)
+    whole: list[Result] = field(default_factory=list)  # whole vehicles (vehicle_report)
+    whole_notes: list[str] = field(default_factory=list)
     beta_sweeps: dict[str, Any] = field(default_factory=dict)
     spacing_sweep: Any = None
     quarter: Any = None
@@ -103,6 +110,7 @@ def write_report(
     progress: bool = False,
     notes_out: list[str] | None = None,
     fleet: Any = None,
+    whole_vehicles: Sequence[Any] = (),
 ) -> Path:
     """Write the HTML report (and its CSVs) of `profile_paths` into `out_dir`, atomically.
 
@@ -110,8 +118,10 @@ def write_report(
     ----------
     profile_paths : sequence of str or Path
         Profile files (any format :func:`pitchroll.io.read_profile` reads).
-    vehicle : Vehicle or str
-        The vehicle, or a preset name / TOML file (:func:`pitchroll.vehicle.load_vehicle`).
+    vehicle : Vehicle or str or whole vehicle
+        The vehicle, or a preset name / TOML file (:func:`pitchroll.vehicle.load_vehicle`);
+        a whole vehicle (preset, file, :class:`pitchroll.assembly.WholeVehicle`) gives the
+        roughness and the section "A whole truck" only.
     out_dir : str or Path
         The report folder; its parent must exist. Replaced if it is an earlier report.
     speed_m_s : float
@@ -144,6 +154,10 @@ def write_report(
         A fleet (or fleet TOML file): adds the section "Fleet: where the road is loaded
         hardest" (:func:`pitchroll.fleet.report_section`: per road the summary, the worst
         stretches and the amplification map).
+    whole_vehicles : sequence, optional
+        Whole vehicles (presets, files, descriptions) for the section "A whole truck"
+        beside a two-contact `vehicle` (:mod:`pitchroll.vehicle_report` says which runs on
+        which road).
     notes_out : list, optional
         Receives the warnings raised while reading and computing (they are not raised
         again: the report lists them in its notes, under Conditioning).
@@ -183,7 +197,14 @@ def write_report(
         raise OptionError("betas must be finite numbers >= 0")
     if not spacings or any(not (math.isfinite(s) and s > 0) for s in spacings):
         raise OptionError("spacings must be finite numbers > 0 m")
-    car = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
+    from pitchroll import vehicle_report
+
+    car: Vehicle | None
+    if vehicle_report.is_whole(vehicle):
+        car, whole = None, vehicle_report.assembled([vehicle, *whole_vehicles])
+    else:
+        car = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
+        whole = vehicle_report.assembled(whole_vehicles)
     if fleet is not None and not hasattr(fleet, "entries"):
         from pitchroll.fleet import load_fleet
 
@@ -205,7 +226,7 @@ def write_report(
                                            start_m=start_m, end_m=end_m)
                 name = _unique(_slug(Path(str(path)).stem), names)
                 road = _analyze_road(name, profile, car, float(speed_m_s), spacing_m, betas,
-                                     spacings, boundary)
+                                     spacings, boundary, whole)
             told = list(dict.fromkeys(str(w.message) for w in said))
             road.notes[:0] = [t for t in told if t not in road.notes  # said once
                               and not any(step in t for step in road.conditioning)]
@@ -279,12 +300,13 @@ def _unique(name: str, seen: set[str]) -> str:
 def _analyze_road(
     name: str,
     profile: RoadProfile,
-    vehicle: Vehicle,
+    vehicle: Vehicle | None,
     speed: float,
     spacing: float,
     betas: tuple[float, ...],
     spacings: tuple[float, ...],
     boundary: str,
+    whole: Sequence[Any] = (),
 ) -> RoadReport:
     from pitchroll import roughness
     from pitchroll.spectral import analyze
@@ -292,7 +314,14 @@ def _analyze_road(
 
     chosen = boundary
     road = RoadReport(name=name, source=profile.source, profile=profile, boundary=chosen)
-    if profile.n_tracks == 2 and np.array_equal(profile.elevation_m[0], profile.elevation_m[1]):
+    if whole:  # the section "A whole truck" (pitchroll.vehicle_report)
+        from pitchroll.vehicle_report import analyze_road
+
+        road.whole, road.whole_notes = analyze_road(profile, whole, speed, chosen)
+        if road.whole:
+            road.conditioning = list(road.whole[0].conditioning)
+    if vehicle is not None and profile.n_tracks == 2 and np.array_equal(
+            profile.elevation_m[0], profile.elevation_m[1]):
         road.notes.append("the two tracks are identical: no roll input, so the axle model "
                           "gives each wheel the quarter-car force")
 
@@ -311,6 +340,8 @@ def _analyze_road(
         road.waviness = tuple(float(w) for w in fit.waviness)
     except ProfileError as exc:
         road.notes.append(f"no ISO 8608 class: {exc}")
+    if vehicle is None:  # a whole vehicle only: no two-contact models
+        return road
 
     models = ["axle"] if profile.n_tracks == 2 else []
     bicycle_ok = spacing < profile.length_m / 2
@@ -381,7 +412,7 @@ def _sweep_rows(result: Any, model_label: str) -> Any:
 def _write_all(
     folder: Path,
     roads: list[RoadReport],
-    vehicle: Vehicle,
+    vehicle: Vehicle | None,
     speed: float,
     spacing: float,
     betas: tuple[float, ...],
@@ -467,6 +498,8 @@ def _write_all(
                             "DLC and std(dF/dt) of the front (solid) and rear (dashed) "
                             "contact against l, with the quarter-car level (dotted).",
                             _png(fig, folder / f"spacing_{r.name}.png"), csv))
+        if not r.results:  # a whole vehicle only: its figures are in its own section
+            continue
         # force history of the main model
         model = "axle" if "axle" in r.results else "bicycle" if "bicycle" in r.results \
             else "quarter"
@@ -494,7 +527,14 @@ def _write_all(
         figures.extend(fleet_figures)
     page = _html(roads, vehicle, speed, spacing, betas, boundary, title, roughness_table,
                  stats_table, figures)
-    page = page.replace("<h2>Parameters</h2>", fleet_html + "<h2>Parameters</h2>", 1)
+    whole_html = ""
+    if any(r.whole or r.whole_notes for r in roads):  # pitchroll.vehicle_report
+        from pitchroll.vehicle_report import section
+
+        whole_html = section([(r.name, r.whole, r.whole_notes) for r in roads], folder, _png,
+                             _figure, speed)
+    page = page.replace("<h2>Parameters</h2>", whole_html + fleet_html + "<h2>Parameters</h2>",
+                        1)
     (folder / "index.html").write_text(page, encoding="utf-8")
 
 
@@ -616,9 +656,17 @@ def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], text_cols: int
     return f"<table{ident}><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
 
 
+def _vehicle_names(vehicle: Vehicle | None, roads: list[RoadReport]) -> str:
+    """The report's vehicle, or the whole vehicles' names when it is a whole vehicle."""
+    if vehicle is not None:
+        return vehicle.name
+    names = dict.fromkeys(res.vehicle.name for r in roads for res in r.whole)
+    return ", ".join(names) or "whole vehicle"
+
+
 def _html(
     roads: list[RoadReport],
-    vehicle: Vehicle,
+    vehicle: Vehicle | None,
     speed: float,
     spacing: float,
     betas: tuple[float, ...],
@@ -640,7 +688,8 @@ def _html(
     parts = [f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
              f"<title>{_e(heading)}</title><style>{_CSS}</style></head><body>",
              f"<h1>{_e(heading)}</h1>",
-             f"<p>{len(roads)} road(s), vehicle <code>{_e(vehicle.name)}</code>, "
+             f"<p>{len(roads)} road(s), vehicle <code>{_e(_vehicle_names(vehicle, roads))}"
+             "</code>, "
              f"{speed * 3.6:.4g} km/h ({speed:.4g} m/s). Made by {_e(software)}; every figure's "
              "data are in the CSV named under it.</p>"]
 
@@ -657,67 +706,69 @@ def _html(
                          "ISO 8608 class", "G_d(n_0) [1e-6 m^3]", "w [-]"], rows, 2,
                         "roughness"))
 
-    parts.append("<h2>Dynamic load coefficient and rate of dynamic force</h2>")
-    parts.append(f"<p>Axle (roll) model where the road has two tracks, bicycle (pitch) model "
-                 f"with spacing l = {spacing:g} m on track 1, quarter car on track 1; "
-                 f"alpha = {vehicle.alpha:g}, beta = {vehicle.beta:.4g}. DLC = std(F) / static "
-                 "load. <a href=\"statistics.csv\">statistics.csv</a></p>")
-    parts.append("<p>Every tire sees the road through its footprint (a moving average, "
-                 "applied exactly in the wavenumber domain; 0 is the paper's point contact). "
-                 "<i>lift-off</i> is the share of the window in which the total tire force "
-                 "(static + dynamic) is zero or below: for a linear answer that is where the "
-                 "model pulls on the road, and the nonlinear answer (tires that cannot pull) "
-                 "is given beside it. <i>band</i>: the highest frequency the profile excites "
-                 "at this speed, v / (2 dx); a * marks answers underestimated because it lies "
-                 "below 1.5 x the wheel hop.</p>")
-    linear = stats_table[stats_table["solver"] != "nonlinear"]
-    rows = [[_e(row.road), _e(row.model), _e(row.contact), _e(row.boundary),
-             _num(row.footprint_m, "g"), _num(row.static_load_N, ".1f"),
-             _num(row.force_std_N, ".1f"), _num(row.dlc, ".4f"),
-             _num(row.rdf_std_N_per_s, ".4g"), _num(row.lift_off_fraction, ".3f"),
-             _num(row.bandwidth_Hz, ".3g") + ("*" if row.band_limited else "")]
-            for row in linear.itertuples()]
-    parts.append(_table(["road", "model", "contact", "boundary", "footprint [m]",
-                         *(header(k) for k in ("static_load", "force_std", "dlc", "rdf_std")),
-                         "lift-off [-]", "band [Hz]"],
-                        rows, 4, "statistics"))
-    nonlinear = stats_table[stats_table["solver"] == "nonlinear"]
-    if len(nonlinear):
-        parts.append("<h2>Wheel lift-off: linear and nonlinear side by side</h2>")
-        parts.append("<p>Where the linear answer lifts off, the nonlinear solver (the same "
-                     "model with tires that push but cannot pull, time-domain, compiled) "
-                     "gives the answer to use: DLC and std(dF/dt) of the total force minus "
-                     "the static load, and the share of the time each wheel is off the road."
-                     "</p>")
-        rows = []
-        for row in nonlinear.itertuples():
-            match = linear[(linear["road"] == row.road) & (linear["model"] == row.model)
-                           & (linear["contact"] == row.contact)]
-            lin = match.iloc[0] if len(match) else None
-            rows.append([_e(row.road), _e(row.model), _e(row.contact),
-                         _num(lin.dlc if lin is not None else math.nan, ".4f"),
-                         _num(row.dlc, ".4f"),
-                         _num(lin.lift_off_fraction if lin is not None else math.nan, ".3f"),
-                         _num(row.lift_off_fraction, ".3f"),
-                         _num(lin.rdf_std_N_per_s if lin is not None else math.nan, ".4g"),
-                         _num(row.rdf_std_N_per_s, ".4g")])
-        parts.append(_table(["road", "model", "contact", "DLC linear [-]",
-                             "DLC nonlinear [-]", "lift-off linear [-]",
-                             "off the road, nonlinear [-]", "std dF/dt linear [N/s]",
-                             "std dF/dt nonlinear [N/s]"], rows, 3, "lift-off"))
+    if vehicle is not None:  # the two-contact models (none for a whole vehicle)
+        parts.append("<h2>Dynamic load coefficient and rate of dynamic force</h2>")
+        parts.append(f"<p>Axle (roll) model where the road has two tracks, bicycle (pitch) model "
+                     f"with spacing l = {spacing:g} m on track 1, quarter car on track 1; "
+                     f"alpha = {vehicle.alpha:g}, beta = {vehicle.beta:.4g}. DLC = std(F) / static "
+                     "load. <a href=\"statistics.csv\">statistics.csv</a></p>")
+        parts.append("<p>Every tire sees the road through its footprint (a moving average, "
+                     "applied exactly in the wavenumber domain; 0 is the paper's point contact). "
+                     "<i>lift-off</i> is the share of the window in which the total tire force "
+                     "(static + dynamic) is zero or below: for a linear answer that is where the "
+                     "model pulls on the road, and the nonlinear answer (tires that cannot pull) "
+                     "is given beside it. <i>band</i>: the highest frequency the profile excites "
+                     "at this speed, v / (2 dx); a * marks answers underestimated because it lies "
+                     "below 1.5 x the wheel hop.</p>")
+        linear = stats_table[stats_table["solver"] != "nonlinear"]
+        rows = [[_e(row.road), _e(row.model), _e(row.contact), _e(row.boundary),
+                 _num(row.footprint_m, "g"), _num(row.static_load_N, ".1f"),
+                 _num(row.force_std_N, ".1f"), _num(row.dlc, ".4f"),
+                 _num(row.rdf_std_N_per_s, ".4g"), _num(row.lift_off_fraction, ".3f"),
+                 _num(row.bandwidth_Hz, ".3g") + ("*" if row.band_limited else "")]
+                for row in linear.itertuples()]
+        parts.append(_table(["road", "model", "contact", "boundary", "footprint [m]",
+                             *(header(k) for k in ("static_load", "force_std", "dlc", "rdf_std")),
+                             "lift-off [-]", "band [Hz]"],
+                            rows, 4, "statistics"))
+        nonlinear = stats_table[stats_table["solver"] == "nonlinear"]
+        if len(nonlinear):
+            parts.append("<h2>Wheel lift-off: linear and nonlinear side by side</h2>")
+            parts.append("<p>Where the linear answer lifts off, the nonlinear solver (the same "
+                         "model with tires that push but cannot pull, time-domain, compiled) "
+                         "gives the answer to use: DLC and std(dF/dt) of the total force minus "
+                         "the static load, and the share of the time each wheel is off the road."
+                         "</p>")
+            rows = []
+            for row in nonlinear.itertuples():
+                match = linear[(linear["road"] == row.road) & (linear["model"] == row.model)
+                               & (linear["contact"] == row.contact)]
+                lin = match.iloc[0] if len(match) else None
+                rows.append([_e(row.road), _e(row.model), _e(row.contact),
+                             _num(lin.dlc if lin is not None else math.nan, ".4f"),
+                             _num(row.dlc, ".4f"),
+                             _num(lin.lift_off_fraction if lin is not None else math.nan, ".3f"),
+                             _num(row.lift_off_fraction, ".3f"),
+                             _num(lin.rdf_std_N_per_s if lin is not None else math.nan, ".4g"),
+                             _num(row.rdf_std_N_per_s, ".4g")])
+            parts.append(_table(["road", "model", "contact", "DLC linear [-]",
+                                 "DLC nonlinear [-]", "lift-off linear [-]",
+                                 "off the road, nonlinear [-]", "std dF/dt linear [N/s]",
+                                 "std dF/dt nonlinear [N/s]"], rows, 3, "lift-off"))
 
     parts.append("<h2>Parameters</h2>")
     from pitchroll.vehicle import FIELD_UNITS as units
 
     rows = []
-    for key, unit in units.items():
+    for key, unit in units.items() if vehicle is not None else ():
         value = getattr(vehicle, key)
         text = ", ".join(f"{v:.6g}" for v in value) if isinstance(value, tuple) \
             else f"{value:.6g}"
         rows.append([_e(key), _e(text), _e(unit)])
     rows += [["speed", f"{speed * 3.6:.6g} ({speed:.6g} m/s)", "km/h"],
-             ["spacing l (bicycle)", f"{spacing:g}", "m"],
-             ["beta values of the sweeps", _e(", ".join(f"{b:g}" for b in betas)), "-"],
+             *([["spacing l (bicycle)", f"{spacing:g}", "m"],
+                ["beta values of the sweeps", _e(", ".join(f"{b:g}" for b in betas)), "-"]]
+               if vehicle is not None else []),
              ["boundary rule", _e(boundary), ""]]
     parts.append(_table(["parameter", "value", "unit"], rows, 2, "parameters"))
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import click
 
 from pitchroll.commands._common import (
@@ -46,11 +48,28 @@ def command(
     quiet: bool,
     units: str | None,
 ) -> None:
-    """Write an HTML report of PROFILE...: IRI, PSR, ISO 8608 class, DLC and std(dF/dt)."""
+    """Write an HTML report of PROFILE...: IRI, PSR, ISO 8608 class, DLC and std(dF/dt).
+
+    A whole vehicle (a file with [[vehicle.axle]] tables, or a preset such as vbi2d-2a3-3d)
+    gets the section "A whole truck": every wheel's DLC and the DLC per axle."""
     from pitchroll.report import write_report
 
     speed = speed_m_s(speed_kmh)
-    vehicle = load_vehicle_with_overrides(vehicle_spec)
+    from pitchroll.vehicle_report import is_whole, with_footprint
+
+    vehicle: Any
+    if is_whole(vehicle_spec):  # the section "A whole truck" and the roughness
+        from pitchroll.assembly import load_whole_vehicle
+
+        if spacing is not None:
+            from pitchroll.errors import OptionError
+
+            raise OptionError("--spacing does not apply to a whole vehicle: its axles' x are "
+                              "in the vehicle file")
+        meta = click.get_current_context().meta
+        vehicle = with_footprint(load_whole_vehicle(vehicle_spec), meta.get("pitchroll.footprint"))
+    else:
+        vehicle = load_vehicle_with_overrides(vehicle_spec)
     notes: list[str] = []
     page = write_report(
         list(profiles), vehicle, out_dir, speed,

@@ -59,7 +59,8 @@ def analyze_road(profile: RoadProfile, vehicles: Sequence[Any], speed_m_s: float
 
     chosen = fitting(vehicles, profile.n_tracks)
     notes = [f"whole vehicle {v.name}: not run ({v.description.wheel_paths} wheel paths, the "
-             f"road has {profile.n_tracks} track(s))" for v in vehicles if v not in chosen]
+             f"road has {profile.n_tracks} track(s))" for v in vehicles
+             if v.description.wheel_paths > profile.n_tracks]  # the others: a better fit ran
     results = []
     for v in chosen:
         try:

@@ -8,6 +8,10 @@ The bundled roads are of two kinds, and each is run where it means something:
   time (DLC 2-5, which a linear model cannot describe), so they are run at 10 km/h, where
   their dynamic loads stay in the range the linear model covers better.
 
+Both reports add the section "A whole truck": the 5-axle tractor-semitrailer of VBI-2D, its
+pitch-plane preset (``vbi2d-2a3``) on the one-track measured road, its 3-D preset
+(``vbi2d-2a3-3d``) on the two-track courses (:mod:`pitchroll.vehicle_report`).
+
 Both reports and a short index page go into one folder, written atomically.
 """
 
@@ -27,6 +31,8 @@ DEFAULT_OUT = "pitchroll-demo"
 #: Speeds of the two reports [km/h].
 HIGHWAY_KMH = 80.0
 ROUGH_KMH = 10.0
+#: The whole truck of the section "A whole truck": pitch plane, then 3-D (docs/vehicles.md).
+WHOLE_TRUCKS = ("vbi2d-2a3", "vbi2d-2a3-3d")
 
 
 @click.command("demo")
@@ -68,11 +74,11 @@ def command(out_dir: str, quiet: bool, list_only: bool) -> None:
         progress = show_progress(quiet)
         notes: list[str] = []
         write_report(highway, truck, tmp / "highway", HIGHWAY_KMH / 3.6, progress=progress,
-                     notes_out=notes,
+                     notes_out=notes, whole_vehicles=WHOLE_TRUCKS,
                      title=f"pitchroll demo: the seed truck axle on a measured road, "
                            f"{HIGHWAY_KMH:g} km/h")
         write_report(rough, truck, tmp / "rough-courses", ROUGH_KMH / 3.6, progress=progress,
-                     notes_out=notes,
+                     notes_out=notes, whole_vehicles=WHOLE_TRUCKS,
                      title=f"pitchroll demo: the seed truck axle on rough courses and "
                            f"Belgian block, {ROUGH_KMH:g} km/h")
         (tmp / "index.html").write_text(_INDEX.format(hw=HIGHWAY_KMH, rough=ROUGH_KMH))
@@ -105,6 +111,10 @@ the paper's stiffness and damping ratios) on the real profiles bundled with pitc
 Belgian block surface at {rough:g} km/h</a>: far rougher than highways, so run slowly; the
 Belgian block is the only bundled surface with different left and right tracks (roll model).</li>
 </ul>
+<p>Each report ends with the section <i>A whole truck</i>: the 5-axle tractor-semitrailer of the
+VBI-2D code, every wheel's DLC and the DLC per axle; pitch plane on the one-track measured road,
+pitch and roll together on the two-track courses (the Belgian block, 10 m, is shorter than twice
+the truck and is left out there, with a note).</p>
 <p>Sources and licenses of the data: <code>pitchroll/data/ATTRIBUTION.md</code>.</p>
 </body></html>
 """

@@ -194,7 +194,7 @@ class BatchParameters:
     def to_dict(self) -> dict[str, Any]:
         """The parameters as JSON-ready values (SI; speed also in km/h)."""
         return {
-            "vehicle": self.vehicle.to_dict(),
+            "vehicle": _vehicle_dict(self.vehicle),
             "model": self.model,
             "speed_m_s": self.speed_m_s,
             "speed_kmh": self.speed_m_s * 3.6,
@@ -237,6 +237,16 @@ class BatchParameters:
                 now = "none" if a is None else f"{a * scale:g} {unit}"
                 out.append(f"{name} {there} there, {now} now")
         return out
+
+
+def _vehicle_dict(vehicle: Any) -> dict[str, Any]:
+    """The vehicle as run.json records it. A whole vehicle's [left, right] pairs are
+    dumped without pydantic's serializer warning (WholeVehicle.to_dict warns on them)."""
+    from pitchroll.assembly import WholeVehicle
+
+    if isinstance(vehicle, WholeVehicle):
+        return vehicle.model_dump(mode="json", exclude_none=True, warnings=False)
+    return dict(vehicle.to_dict())
 
 
 def _wheel_labels(description: Any) -> tuple[str, ...]:

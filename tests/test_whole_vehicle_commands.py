@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -285,3 +286,31 @@ def test_demo_has_the_whole_truck(tmp_path: Path) -> None:
         table = pd.read_csv(tmp_path / "demo" / sub / "vehicle_statistics.csv")
         assert set(table["vehicle"]) == {vehicle}
         assert np.all(table["dlc"] > 0) and not math.isnan(table["dlc"].sum())
+
+
+def test_report_gives_the_nonlinear_answer_where_wheels_lift_off(tmp_path: Path) -> None:
+    from pitchroll.data import bundled_profiles
+    from pitchroll.io import read_conditioned
+    from pitchroll.nonlinear import simulate_vehicle
+
+    course = next(p for p in bundled_profiles() if "course_1in" in Path(p).name)
+    speed = 10.0 / 3.6  # the demo's: the linear answer lifts the steer axle off 0.5 %
+    notes: list[str] = []
+    page = write_report([course], "vbi2d-2a3-3d", tmp_path / "r", speed, notes_out=notes)
+    table = pd.read_csv(page.parent / "vehicle_statistics.csv")
+    assert table["lift_off_fraction"].max() > 0
+    desc = load_whole_vehicle("vbi2d-2a3-3d")
+    with warnings.catch_warnings():  # flat ends kept, lift-off: the report's notes say so
+        warnings.simplefilter("ignore")
+        prof = read_conditioned(course)
+        ref = simulate_vehicle(prof, desc, speed, histories=False)
+        lin = multibody.analyze(prof, desc, speed, histories=False)
+    assert rel(table["dlc_nonlinear"], ref.dlc) < 1e-9
+    assert ref.lift_off_fraction is not None
+    # a tire that cannot pull leaves the road where the linear one pulls on it
+    lifted = table["lift_off_fraction"].to_numpy() > 0
+    assert np.all(ref.lift_off_fraction[lifted] > 0)
+    assert "DLC nonlinear" in page.read_text()
+    bodies = pd.read_csv(page.parent / "vehicle_bodies.csv")
+    assert list(bodies["body"]) == [b["name"] for b in lin.extras["bodies"]]
+    assert rel(bodies["bounce_rms_m"], [b["bounce_rms_m"] for b in lin.extras["bodies"]]) < 1e-9

@@ -84,6 +84,7 @@ class RoadReport:
     nonlinear: dict[str, Result] = field(default_factory=dict)
     whole: list[Result] = field(default_factory=list)  # whole vehicles (vehicle_report)
     whole_notes: list[str] = field(default_factory=list)
+    whole_nonlinear: list[Result | None] = field(default_factory=list)
     beta_sweeps: dict[str, Any] = field(default_factory=dict)
     spacing_sweep: Any = None
     quarter: Any = None
@@ -317,7 +318,8 @@ def _analyze_road(
     if whole:  # the section "A whole truck" (pitchroll.vehicle_report)
         from pitchroll.vehicle_report import analyze_road
 
-        road.whole, road.whole_notes = analyze_road(profile, whole, speed, chosen)
+        road.whole, road.whole_notes, road.whole_nonlinear = analyze_road(profile, whole,
+                                                                          speed, chosen)
         if road.whole:
             road.conditioning = list(road.whole[0].conditioning)
     if vehicle is not None and profile.n_tracks == 2 and np.array_equal(
@@ -531,8 +533,8 @@ def _write_all(
     if any(r.whole or r.whole_notes for r in roads):  # pitchroll.vehicle_report
         from pitchroll.vehicle_report import section
 
-        whole_html = section([(r.name, r.whole, r.whole_notes) for r in roads], folder, _png,
-                             _figure, speed)
+        whole_html = section([(r.name, r.whole, r.whole_notes, r.whole_nonlinear)
+                              for r in roads], folder, _png, _figure, speed)
     page = page.replace("<h2>Parameters</h2>", whole_html + fleet_html + "<h2>Parameters</h2>",
                         1)
     (folder / "index.html").write_text(page, encoding="utf-8")

@@ -6,6 +6,10 @@ Which whole vehicle runs on which road: the ones whose wheel paths match the roa
 matches, those that fit (a pitch-plane vehicle runs on a two-track road's first track).
 A road the vehicle cannot run on (too short for its wheelbase, one track for a 3-D vehicle)
 gets a note instead, as the two-contact models' too-long spacing does.
+
+Where the linear answer lifts a wheel off the road, the nonlinear one (tires that cannot
+pull, :func:`pitchroll.nonlinear.simulate_vehicle`) is given beside it, as the report does
+for the two-contact models [issue 9].
 """
 
 from __future__ import annotations
@@ -44,8 +48,9 @@ def fitting(vehicles: Sequence[Any], n_tracks: int) -> list[Any]:
 
 
 def analyze_road(profile: RoadProfile, vehicles: Sequence[Any], speed_m_s: float,
-                 boundary: str) -> tuple[list[Result], list[str]]:
-    """The whole vehicles that fit `profile`, analysed (histories off); notes for the rest.
+                 boundary: str) -> tuple[list[Result], list[str], list[Result | None]]:
+    """The whole vehicles that fit `profile`, analysed (histories off); notes for the rest;
+    the nonlinear answer of each result whose wheels lift off (else None).
 
     Parameters
     ----------
@@ -61,24 +66,36 @@ def analyze_road(profile: RoadProfile, vehicles: Sequence[Any], speed_m_s: float
     notes = [f"whole vehicle {v.name}: not run ({v.description.wheel_paths} wheel paths, the "
              f"road has {profile.n_tracks} track(s))" for v in vehicles
              if v.description.wheel_paths > profile.n_tracks]  # the others: a better fit ran
-    results = []
+    results: list[Result] = []
+    nonlinear: list[Result | None] = []
     for v in chosen:
         try:
-            results.append(multibody.analyze(profile, v, speed_m_s, boundary=boundary,
-                                             histories=False))
+            res = multibody.analyze(profile, v, speed_m_s, boundary=boundary, histories=False)
         except PitchrollError as exc:
             notes.append(f"whole vehicle {v.name}: not run: {exc}")
-    return results, notes
+            continue
+        nl = None
+        if res.lift_off_fraction is not None and np.any(res.lift_off_fraction > 0):
+            from pitchroll.nonlinear import simulate_vehicle
+
+            nl = simulate_vehicle(profile, v, speed_m_s, boundary=boundary, histories=False)
+        results.append(res)
+        nonlinear.append(nl)
+    return results, notes, nonlinear
 
 
-def statistics_frame(roads: Sequence[tuple[str, Sequence[Result]]]) -> Any:
-    """One row per road, vehicle and wheel: the wheel-by-wheel table (SI, units in names)."""
+def statistics_frame(
+    roads: Sequence[tuple[str, Sequence[Result], Sequence[Result | None]]],
+) -> Any:
+    """One row per road, vehicle and wheel: the wheel-by-wheel table (SI, units in names);
+    per road the results and their nonlinear answers (None where not needed)."""
     import pandas as pd
 
     rows = []
-    for road, results in roads:
-        for res in results:
+    for road, results, nonlinear in roads:
+        for res, nl in zip(results, nonlinear or [None] * len(results), strict=True):
             lift = res.lift_off_fraction
+            nl_lift = nl.lift_off_fraction if nl is not None else None
             for i, label in enumerate(res.labels):
                 rows.append({
                     "road": road,
@@ -93,11 +110,34 @@ def statistics_frame(roads: Sequence[tuple[str, Sequence[Result]]]) -> Any:
                     "lift_off_fraction": float(lift[i]) if lift is not None else np.nan,
                     "footprint_m": float(res.footprint_m[i]),
                     "boundary": res.boundary,
+                    "dlc_nonlinear": float(nl.dlc[i]) if nl is not None else np.nan,
+                    "rdf_std_nonlinear_N_per_s": (float(nl.rate_std_N_per_s[i])
+                                                  if nl is not None else np.nan),
+                    "off_road_nonlinear": (float(nl_lift[i]) if nl_lift is not None
+                                           else np.nan),
                 })
     return pd.DataFrame(rows, columns=["road", "vehicle", "wheel", "x_m", "track",
                                        "static_load_N", "force_std_N", "dlc",
                                        "rdf_std_N_per_s", "lift_off_fraction", "footprint_m",
-                                       "boundary"])
+                                       "boundary", "dlc_nonlinear",
+                                       "rdf_std_nonlinear_N_per_s", "off_road_nonlinear"])
+
+
+def bodies_frame(roads: Sequence[tuple[str, Sequence[Result]]]) -> Any:
+    """One row per road, vehicle and body: rms bounce, pitch, roll, vertical acceleration."""
+    import pandas as pd
+
+    rows = []
+    for road, results in roads:
+        for res in results:
+            for body in res.extras.get("bodies", []):
+                rows.append({"road": road, "vehicle": res.vehicle.name, "body": body["name"]}
+                            | {k: np.nan if body.get(k) is None else float(body[k])
+                               for k in ("bounce_rms_m", "pitch_rms_rad", "roll_rms_rad",
+                                         "acceleration_rms_m_s2")})
+    return pd.DataFrame(rows, columns=["road", "vehicle", "body", "bounce_rms_m",
+                                       "pitch_rms_rad", "roll_rms_rad",
+                                       "acceleration_rms_m_s2"])
 
 
 def axle_frame(road: str, results: Sequence[Result]) -> Any:
@@ -121,8 +161,15 @@ def _e(value: Any) -> str:
     return html.escape(str(value))
 
 
+def _num(value: Any, fmt: str) -> str:
+    """A number, or n/a for None or NaN."""
+    if value is None or not np.isfinite(value):
+        return "n/a"
+    return format(value, fmt)
+
+
 def section(
-    roads: Sequence[tuple[str, Sequence[Result], Sequence[str]]],
+    roads: Sequence[tuple[str, Sequence[Result], Sequence[str], Sequence[Result | None]]],
     folder: Path,
     png: Callable[[Any, Path], str],
     figure: Callable[[], Any],
@@ -132,7 +179,7 @@ def section(
 
     Parameters
     ----------
-    roads : sequence of (road name, whole-vehicle results, notes)
+    roads : sequence of (road name, whole-vehicle results, notes, nonlinear answers)
     folder : Path
         The report folder being written.
     png : callable
@@ -144,7 +191,7 @@ def section(
     """
     from pitchroll.vehicle_plots import plot_dlc_per_axle
 
-    table = statistics_frame([(name, results) for name, results, _ in roads])
+    table = statistics_frame([(name, results, nl) for name, results, _, nl in roads])
     table.to_csv(folder / "vehicle_statistics.csv", index=False, float_format="%.10g")
     parts = ["<h2>A whole truck</h2>",
              f"<p>Whole vehicles (bodies, hitches, axle groups; docs/vehicles.md) at "
@@ -154,20 +201,48 @@ def section(
              "(each axle one contact on track 1) on one-track roads. x: the wheel's distance "
              "behind axle 1. <a href=\"vehicle_statistics.csv\">vehicle_statistics.csv</a>"
              "</p>"]
+    nonlinear = bool(table["dlc_nonlinear"].notna().any())
+    if nonlinear:
+        parts.append("<p>Where the linear answer lifts a wheel off the road (lift-off &gt; 0: "
+                     "the model pulls on the road there), the nonlinear answer, tires that "
+                     "push but cannot pull, is given beside it: its DLC and the share of the "
+                     "time each wheel is off the road.</p>")
     head = ["road", "vehicle", "wheel", "x [m]", "static load [N]", "std F [N]", "DLC [-]",
             "std dF/dt [N/s]", "lift-off [-]", "footprint [m]"]
+    if nonlinear:
+        head += ["DLC nonlinear [-]", "off the road, nonlinear [-]"]
     body = []
     for row in table.itertuples():
         cells = [_e(row.road), _e(row.vehicle), _e(row.wheel), f"{row.x_m:g}",
                  f"{row.static_load_N:.1f}", f"{row.force_std_N:.1f}", f"{row.dlc:.4f}",
                  f"{row.rdf_std_N_per_s:.4g}", f"{row.lift_off_fraction:.3f}",
                  f"{row.footprint_m:g}"]
+        if nonlinear:
+            cells += [_num(row.dlc_nonlinear, ".4f"), _num(row.off_road_nonlinear, ".3f")]
         body.append("<tr>" + "".join(f'<td class="t">{c}</td>' if j < 3 else f"<td>{c}</td>"
                                      for j, c in enumerate(cells)) + "</tr>")
     parts.append('<table id="whole-vehicle"><thead><tr>'
                  + "".join(f"<th>{_e(h)}</th>" for h in head)
                  + f"</tr></thead><tbody>{''.join(body)}</tbody></table>")
-    for name, results, notes in roads:
+    bodies = bodies_frame([(name, results) for name, results, _, _ in roads])
+    if len(bodies):
+        bodies.to_csv(folder / "vehicle_bodies.csv", index=False, float_format="%.10g")
+        parts.append("<p>The bodies' motions, rms over the window: bounce is the absolute "
+                     "vertical displacement of the centre of mass (on long waves a body rides "
+                     "up and down with the road), the acceleration is at the centre of mass. "
+                     "<a href=\"vehicle_bodies.csv\">vehicle_bodies.csv</a></p>")
+        rows = ["<tr>" + "".join(f'<td class="t">{_e(c)}</td>' for c in
+                                 (b.road, b.vehicle, b.body))
+                + f"<td>{1e3 * b.bounce_rms_m:.3g}</td>"
+                + f"<td>{_num(1e3 * b.pitch_rms_rad, '.3g')}</td>"
+                + f"<td>{_num(1e3 * b.roll_rms_rad, '.3g')}</td>"
+                + f"<td>{b.acceleration_rms_m_s2:.3g}</td></tr>" for b in bodies.itertuples()]
+        parts.append('<table id="whole-vehicle-bodies"><thead><tr>'
+                     + "".join(f"<th>{h}</th>" for h in
+                               ("road", "vehicle", "body", "bounce [mm]", "pitch [mrad]",
+                                "roll [mrad]", "vertical acceleration [m/s^2]"))
+                     + f"</tr></thead><tbody>{''.join(rows)}</tbody></table>")
+    for name, results, notes, _ in roads:
         if notes:
             parts.append("<ul>" + "".join(f'<li class="note">{_e(name)}: {_e(n)}</li>'
                                           for n in notes) + "</ul>")

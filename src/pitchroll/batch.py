@@ -74,7 +74,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 from pitchroll.errors import OptionError, PitchrollError
 from pitchroll.export import atomic_path, check_name, file_mode, shown
@@ -116,6 +116,15 @@ class BatchError(PitchrollError):
 
 
 # ------------------------------------------------------------------------- parameters
+class RunParameters(Protocol):
+    """What a batch's parameters offer the output folder: :class:`BatchParameters`, or
+    another kind of batch's (:class:`pitchroll.fleet_batch.FleetBatchParameters`)."""
+
+    def to_dict(self) -> dict[str, Any]: ...
+
+    def differences(self, recorded: dict[str, Any]) -> list[str]: ...
+
+
 @dataclass(frozen=True)
 class BatchParameters:
     """What every file of a batch is analysed with.
@@ -211,6 +220,8 @@ class BatchParameters:
 
     def differences(self, recorded: dict[str, Any]) -> list[str]:
         """What differs from parameters recorded by :meth:`to_dict` (vehicle name ignored)."""
+        if "fleet" in recorded:  # pitchroll.fleet_batch's record
+            return ["a fleet batch there (--fleet), a single-vehicle batch now"]
         mine = self.to_dict()
         out: list[str] = []
         v_mine = {k: v for k, v in mine["vehicle"].items() if k != "name"}
@@ -484,8 +495,9 @@ def _bad_part(part: Path, why: str) -> BatchError:
     )
 
 
-def _checked_part(part: Path) -> dict[str, Any]:
-    """A part file's content, checked field by field (a tampered part is refused)."""
+def _checked_part(part: Path, numeric: Sequence[str] = RESULT_COLUMNS[1:]) -> dict[str, Any]:
+    """A part file's content, checked field by field (a tampered part is refused); every
+    result row holds a number in each of `numeric`."""
     try:
         data = json.loads(part.read_bytes().decode("utf-8"))
     except (OSError, ValueError) as exc:
@@ -500,7 +512,7 @@ def _checked_part(part: Path) -> dict[str, Any]:
     for row in data["results"]:
         if not isinstance(row, dict) or not isinstance(row.get("profile"), str):
             raise _bad_part(part, "a result row without a profile")
-        for column in RESULT_COLUMNS[1:]:
+        for column in numeric:
             value = row.get(column)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise _bad_part(part, f"a result row whose {column!r} is not a number")
@@ -518,7 +530,8 @@ def _read_run_file(run_file: Path) -> dict[str, Any]:
         if not isinstance(recorded, dict) or recorded.get("format") != _FORMAT:
             raise ValueError
         parameters = recorded["parameters"]
-        if not isinstance(parameters, dict) or not isinstance(parameters.get("vehicle"), dict):
+        if not isinstance(parameters, dict) or not (isinstance(parameters.get("vehicle"), dict)
+                                                    or isinstance(parameters.get("fleet"), dict)):
             raise ValueError
         return parameters
     except (OSError, ValueError, KeyError, TypeError):
@@ -527,7 +540,7 @@ def _read_run_file(run_file: Path) -> dict[str, Any]:
         ) from None
 
 
-def check_output_folder(path: str | Path, params: BatchParameters) -> None:
+def check_output_folder(path: str | Path, params: RunParameters) -> None:
     """Refuse an OUTDIR that cannot take this batch, without writing anything.
 
     Raises
@@ -573,7 +586,7 @@ def check_output_folder(path: str | Path, params: BatchParameters) -> None:
 
 
 def read_parts(
-    folder: str | Path,
+    folder: str | Path, numeric: Sequence[str] = RESULT_COLUMNS[1:],
 ) -> tuple[dict[str, list[dict[str, Any]]], dict[str, dict[str, Any]]]:
     """The latest outcome per profile in OUTDIR `folder`: result rows and error rows by path.
 
@@ -588,7 +601,7 @@ def read_parts(
     if not parts.is_dir():
         return results, errors
     for part in sorted(q for q in parts.glob("*.json") if not q.name.startswith(".")):
-        data = _checked_part(part)
+        data = _checked_part(part, numeric)
         by_file: dict[str, list[dict[str, Any]]] = {f: [] for f in data["files"]}
         for row in data["results"]:
             by_file.setdefault(row["profile"], []).append(row)
@@ -624,7 +637,12 @@ class OutputFolder:
         empty, was made with other parameters, or is in use by another batch.
     """
 
-    def __init__(self, path: str | Path, params: BatchParameters) -> None:
+    #: Columns every result row holds as a number, and their units (run.json); a subclass
+    #: for other rows (:mod:`pitchroll.fleet_batch`) sets its own and its `consolidate`.
+    numeric_columns: tuple[str, ...] = RESULT_COLUMNS[1:]
+    units: dict[str, str] = RESULT_UNITS
+
+    def __init__(self, path: str | Path, params: Any) -> None:
         self.path = Path(path)
         self.params = params
         self._lock_fh: Any = None
@@ -652,7 +670,7 @@ class OutputFolder:
                     "version": _FORMAT_VERSION,
                     "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
                     "parameters": self.params.to_dict(),
-                    "units": RESULT_UNITS,
+                    "units": self.units,
                 }
                 _fsync_write(run_file, (json.dumps(record, indent=2) + "\n").encode())
             if not self.parts.is_dir():
@@ -694,7 +712,7 @@ class OutputFolder:
     def read_parts(self) -> tuple[dict[str, list[dict[str, Any]]], dict[str, dict[str, Any]]]:
         """The latest outcome per profile: result rows by path, error rows by path
         (:func:`read_parts`)."""
-        return read_parts(self.path)
+        return read_parts(self.path, self.numeric_columns)
 
     def write_part(self, outcome: dict[str, Any]) -> Path:
         """Record one task's outcome atomically (temp file, fsync, os.replace)."""
@@ -1059,7 +1077,7 @@ IN_PROCESS_MAX_FILES = 100
 
 def run_batch(
     inputs: Sequence[str | Path],
-    params: BatchParameters,
+    params: RunParameters,
     outdir: str | Path,
     *,
     workers: int | None = None,
@@ -1071,6 +1089,9 @@ def run_batch(
     on_task_done: Callable[[BatchSummary], None] | None = None,
     connect_timeout_s: float = CONNECT_TIMEOUT_S,
     in_process: bool | None = None,
+    task: Callable[[list[str], Any], dict[str, Any]] | None = None,
+    folder: type[OutputFolder] | None = None,
+    in_process_max_files: int = IN_PROCESS_MAX_FILES,
 ) -> BatchSummary:
     """Analyse every profile file into `outdir`, resuming what an earlier run left.
 
@@ -1107,7 +1128,15 @@ def run_batch(
     in_process : bool, optional
         Analyse in this process instead of on Dask workers. Default: when none of
         `workers`, `scheduler`, `client` is given and at most
-        :data:`IN_PROCESS_MAX_FILES` files are left to analyse.
+        `in_process_max_files` files are left to analyse.
+    task : callable, optional
+        ``task(paths, params) -> {"files", "results", "errors"}`` run per group of files
+        (default :func:`run_task`); another kind of batch (:mod:`pitchroll.fleet_batch`)
+        brings its own, with its `folder` (an :class:`OutputFolder` subclass: its rows'
+        columns and its consolidated tables) and its `params` (``to_dict``,
+        ``differences``).
+    in_process_max_files : int
+        See `in_process` (default :data:`IN_PROCESS_MAX_FILES`).
 
     Returns
     -------
@@ -1120,33 +1149,37 @@ def run_batch(
     timeout_s = check_timeout(connect_timeout_s)
     if scheduler is not None:
         check_scheduler_address(scheduler)
+    task = run_task if task is None else task
+    folder = OutputFolder if folder is None else folder
     check_output_folder(outdir, params)
     files = [str(p) for p in expand_inputs(inputs, exclude=outdir)]
     start = time.perf_counter()
-    before = read_parts(outdir)  # read only, to know whether a cluster is needed
+    # read only, to know whether a cluster is needed
+    before = read_parts(outdir, folder.numeric_columns)
     todo = _todo(files, before, retry_errors)
     if in_process is None:
         in_process = (client is None and scheduler is None and workers is None
-                      and len(todo) <= IN_PROCESS_MAX_FILES)
+                      and len(todo) <= in_process_max_files)
     with contextlib.ExitStack() as stack:
         if todo and not in_process and client is None:
             client = stack.enter_context(open_client(workers, scheduler, timeout_s))
             where = "scheduler" if scheduler is not None else "embedded cluster"
         else:
             where = "in-process" if in_process else "client"
-        out = OutputFolder(outdir, params)
+        out = folder(outdir, params)
         stack.callback(out.close)
         todo = _todo(files, out.read_parts(), retry_errors)  # now under the lock
         summary = BatchSummary(outdir=out.path, n_inputs=len(files),
                                n_skipped=len(files) - len(todo), where=where if todo else "-")
         try:
             if todo and in_process:
-                _run_here(todo, params, out, files_per_task, progress, on_task_done, summary)
+                _run_here(todo, params, out, files_per_task, progress, on_task_done, summary,
+                          task)
             elif todo:
                 assert client is not None
                 # a caller's cluster may be waiting for its workers (a batch queue)
                 _run(client, todo, params, out, files_per_task, progress, on_task_done,
-                     summary, timeout_s, watch_workers=where != "client")
+                     summary, timeout_s, watch_workers=where != "client", task=task)
         finally:
             summary.n_results, summary.n_errors = out.consolidate()
             summary.elapsed_s = time.perf_counter() - start
@@ -1189,18 +1222,20 @@ class _Recorder:
 
 def _run_here(
     todo: list[str],
-    params: BatchParameters,
+    params: RunParameters,
     out: OutputFolder,
     files_per_task: int,
     progress: bool,
     on_task_done: Callable[[BatchSummary], None] | None,
     summary: BatchSummary,
+    task: Callable[[list[str], Any], dict[str, Any]] | None = None,
 ) -> None:
     """The same tasks as on the workers, one after the other in this process."""
+    run: Callable[[list[str], Any], dict[str, Any]] = run_task if task is None else task
     record = _Recorder(out, summary, len(todo), progress, on_task_done)
     try:
         for group in groups_of(todo, files_per_task):
-            record(run_task(group, params))
+            record(run(group, params))
     finally:
         record.close()
 
@@ -1248,7 +1283,7 @@ class _Watchdog:
 def _run(
     client: Client,
     todo: list[str],
-    params: BatchParameters,
+    params: RunParameters,
     out: OutputFolder,
     files_per_task: int,
     progress: bool,
@@ -1256,6 +1291,7 @@ def _run(
     summary: BatchSummary,
     timeout_s: float = CONNECT_TIMEOUT_S,
     watch_workers: bool = True,
+    task: Callable[[list[str], Any], dict[str, Any]] | None = None,
 ) -> None:
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
@@ -1266,7 +1302,7 @@ def _run(
 
     def submit(group: list[str]) -> Any:
         key = f"pitchroll-batch-{token}-{next(counter)}"
-        future = client.submit(run_task, group, params, key=key, pure=False)
+        future = client.submit(task or run_task, group, params, key=key, pure=False)
         pending[str(future.key)] = (group, future)
         return future
 

@@ -44,6 +44,13 @@ from pitchroll.commands._common import (
     help="Profiles per Dask task [default: 25].",
 )
 @click.option("--retry-errors", is_flag=True, help="Analyse again files that failed before.")
+@click.option(
+    "--fleet", "fleet_path", default=None, type=click.Path(dir_okay=False),
+    help="A fleet TOML file instead of one vehicle: per section the fleet summary (fleet.csv) "
+    "and the worst stretches of all sections ranked (worst_stretches.csv); docs/fleets.md.",
+)
+@click.option("--exponent", type=float, default=None,
+              help="With --fleet: damage exponent n of the aggregate force [-] [default: 4].")
 @solver_option("spectral", "nonlinear")
 @quiet_option
 @profile_options
@@ -52,7 +59,7 @@ def command(
     inputs: tuple[str, ...],
     vehicle_spec: str,
     model: str | None,
-    speed_kmh: str,
+    speed_kmh: str | None,
     spacing: float | None,
     boundary: str,
     outdir: str,
@@ -61,6 +68,8 @@ def command(
     timeout_s: str,
     files_per_task: int | None,
     retry_errors: bool,
+    fleet_path: str | None,
+    exponent: float | None,
     solver: str,
     quiet: bool,
     units: str | None,
@@ -74,6 +83,20 @@ def command(
     from pitchroll import batch
     from pitchroll.commands.vehicle_analyze import wants_whole_vehicle
 
+    if fleet_path is not None:  # a fleet over the sections (pitchroll.fleet_batch)
+        from pitchroll.commands import fleet_batch
+
+        fleet_batch.run(click.get_current_context(), inputs, fleet_path, outdir,
+                        exponent=exponent, boundary=boundary, units=units, workers=workers,
+                        scheduler=scheduler, timeout_s=batch.check_timeout(timeout_s),
+                        files_per_task=files_per_task, retry_errors=retry_errors, quiet=quiet)
+        return
+    if exponent is not None or speed_kmh is None:
+        from pitchroll.errors import OptionError
+
+        raise OptionError("--exponent applies with --fleet only" if exponent is not None
+                          else "missing option --speed [km/h] (or --fleet FLEET.toml, whose "
+                          "vehicles carry their speeds)")
     speed = speed_m_s(speed_kmh)
     meta = click.get_current_context().meta
     vehicle: Any
@@ -130,6 +153,11 @@ def command(
             err=True,
         )
     _say_lift_off(summary, solver)
+
+
+for _param in command.params:  # --speed: required unless --fleet (checked in the command)
+    if _param.name == "speed_kmh":
+        _param.required = False
 
 
 def _whole_vehicle(spec: str, spacing: float | None, footprint_m: float | None) -> Any:

@@ -1,0 +1,325 @@
+"""A fleet over a road network: per section the fleet summary, and the worst stretches of all.
+
+``pitchroll batch INPUTS --fleet FLEET.toml --out OUTDIR`` runs, for every profile file
+(section) of INPUTS, exactly what ``pitchroll fleet SECTION --fleet FLEET.toml`` computes
+(:func:`pitchroll.fleet.road_summary`: the fleet solved on the section, mapped to road
+positions, the aggregate force, its amplification and hot spots; no second
+implementation), and reduces each section to one row. The batch machinery is
+:mod:`pitchroll.batch`'s, unchanged: resumable parts written atomically as tasks finish,
+the parameters recorded in ``run.json`` and checked on resume, a lock on OUTDIR, small
+batches in this process, larger ones on an embedded LocalCluster or ``--scheduler``.
+This module brings only what differs: the parameters (:class:`FleetBatchParameters`),
+the per-section task (:func:`run_sections`) and the consolidated tables
+(:class:`FleetOutputFolder`).
+
+Output
+------
+``fleet.csv``, one row per section (columns by the glossary, ``docs/nomenclature.md``:
+units as suffixes, none for dimensionless quantities):
+
+=============================  =============================================================
+``profile``                    the section's file (resolved path)
+``x_start_m``, ``x_end_m``     the road positions mapped [m]
+``cases``                      vehicle-payload-speed combinations solved [-]
+``worst_5pct_damage_share``    share of the damage carried by the worst 5 % of the section [-]
+``peak_amplification``         largest amplification of the aggregate force [-]
+``peak_at_m``                  where it is [m], on wheel path ``peak_wheel_path`` (1, 2)
+``mean_amplification``         the section's aggregate over its static value [-]
+``hotspots``                   stretches in the top 1 % of the amplification [-]
+``repeatability``              mean correlation between the types' load patterns [-] (empty
+                               with one type)
+``warnings``                   the section's one-line warnings (lift-off ...), ``; ``-joined
+=============================  =============================================================
+
+``worst_stretches.csv``: the hot spots of every section in one table ranked by peak
+amplification (:func:`pitchroll.fleet.worst_stretches`: ``rank, profile, rank_in_profile,
+wheel_path, start_m, end_m, length_m, peak_m, peak_amplification, mean_amplification,
+damage_share, top_contributor, top_contributor_share``): thousands of kilometres reduced to
+one ranked list. ``errors.csv``: ``profile, error``, as in every batch.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pitchroll import batch
+from pitchroll.damage import DEFAULT_EXPONENT
+from pitchroll.errors import OptionError
+from pitchroll.export import atomic_path, shown
+from pitchroll.fleet import Fleet
+
+#: Columns of a section's row (``fleet.csv``), in order; all but ``profile`` numbers.
+FLEET_COLUMNS = (
+    "profile", "x_start_m", "x_end_m", "cases", "worst_5pct_damage_share",
+    "peak_amplification", "peak_at_m", "peak_wheel_path", "mean_amplification", "hotspots",
+    "repeatability",
+)
+#: Units of the columns (run.json; the CSV names follow :func:`pitchroll.names.column_name`).
+FLEET_UNITS = {
+    "x_start_m": "m", "x_end_m": "m", "cases": "-", "worst_5pct_damage_share": "-",
+    "peak_amplification": "-", "peak_at_m": "m", "peak_wheel_path": "-",
+    "mean_amplification": "-", "hotspots": "-", "repeatability": "-",
+}
+#: Sections per task: one section is a whole fleet's solutions (0.1-10 s), far above the
+#: scheduler's cost per task.
+DEFAULT_SECTIONS_PER_TASK = 1
+#: Below this many sections to do, the batch runs in this process (the fleet's cases then
+#: share the cores as threads): the embedded cluster's 2-3 s start is worth it only beyond.
+IN_PROCESS_MAX_SECTIONS = 4
+#: The table files a fleet batch consolidates.
+OUTPUT_FILES = ("fleet.csv", "worst_stretches.csv", "errors.csv")
+
+
+@dataclass(frozen=True)
+class FleetBatchParameters:
+    """What every section of a fleet batch is mapped with (recorded in run.json).
+
+    Parameters
+    ----------
+    fleet : Fleet
+        :func:`pitchroll.fleet.load_fleet`.
+    exponent : float
+        Damage exponent n of the aggregate force [-], > 0.
+    boundary : {"closed", "lead-in", "periodic"}
+    footprint_m : float, optional
+        Tire footprint of every wheel [m] (None: each vehicle's own).
+    units : str, optional
+        Elevation units of text profiles.
+    crg_offsets_m : (float, float), optional
+        Wheel-track positions on OpenCRG surfaces [m].
+    spikes : {"warn", "keep", "remove"}
+        As ``--spikes`` (a spike warning lands in the section's ``warnings``).
+    start_m, end_m : float, optional
+        Chainage window of every section [m].
+    """
+
+    fleet: Fleet
+    exponent: float = DEFAULT_EXPONENT
+    boundary: str = "closed"
+    footprint_m: float | None = None
+    units: str | None = None
+    crg_offsets_m: tuple[float, float] | None = None
+    spikes: str = "warn"
+    start_m: float | None = None
+    end_m: float | None = None
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.exponent, (int, float)) and math.isfinite(self.exponent)
+                and self.exponent > 0):
+            raise OptionError(f"--exponent must be a number > 0, got {self.exponent!r}")
+        if self.boundary not in ("closed", "lead-in", "periodic"):
+            raise OptionError(f"--boundary must be closed, lead-in or periodic, got "
+                              f"{self.boundary!r}")
+        if self.spikes not in ("warn", "keep", "remove"):
+            raise OptionError(f"--spikes must be warn, keep or remove, got {self.spikes!r}")
+
+    @property
+    def reading(self) -> dict[str, Any]:
+        """Keywords of :func:`pitchroll.io.read_conditioned`, as ``pitchroll fleet`` reads."""
+        return {"units": self.units, "crg_offsets_m": self.crg_offsets_m,
+                "spikes": self.spikes, "start_m": self.start_m, "end_m": self.end_m}
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready parameters: the fleet with every vehicle's parameters (so that a
+        changed vehicle file is noticed on resume), SI units, speeds also in km/h."""
+        record = self.fleet.to_dict()
+        for kind, entry in zip(record["types"], self.fleet.entries, strict=True):
+            kind["vehicle"] = entry.vehicle.to_dict()
+            kind["payload_fraction"] = entry.payload_fraction
+            kind["distribution"] = entry.distribution
+        return {
+            "kind": "fleet",
+            "fleet": record,
+            "exponent": float(self.exponent),
+            "boundary": self.boundary,
+            "footprint_m": self.footprint_m,
+            **{k: (list(v) if isinstance(v, tuple) else v) for k, v in self.reading.items()},
+        }
+
+    def differences(self, recorded: dict[str, Any]) -> list[str]:
+        """What differs from parameters recorded by :meth:`to_dict` (names and the fleet
+        file's path ignored)."""
+        if not isinstance(recorded.get("fleet"), dict):
+            return ["a single-vehicle batch there, a fleet batch now (--fleet)"]
+        mine = json.loads(json.dumps(self.to_dict()))  # tuples as lists, as recorded
+        out: list[str] = []
+        if _fleet_key(mine["fleet"]) != _fleet_key(recorded["fleet"]):
+            out.append("fleet (its vehicles, counts, payloads or speeds)")
+        for key in ("exponent", "boundary", "footprint_m", "units", "crg_offsets_m", "spikes",
+                    "start_m", "end_m"):
+            if mine[key] != recorded.get(key):
+                out.append(f"{key} {recorded.get(key)!r} there, {mine[key]!r} now")
+        return out
+
+
+def _fleet_key(record: dict[str, Any]) -> Any:
+    """The part of a fleet's record that decides the numbers (names, source left out)."""
+    types = []
+    for kind in record.get("types") or []:
+        if not isinstance(kind, dict):
+            return None
+        vehicle = kind.get("vehicle")
+        vehicle = {k: v for k, v in vehicle.items() if k != "name"} if isinstance(
+            vehicle, dict) else vehicle
+        types.append({**{k: v for k, v in kind.items() if k != "label"}, "vehicle": vehicle})
+    return {"reference_wheel_load_N": record.get("reference_wheel_load_N"),
+            "weights_per": record.get("weights_per"), "types": types}
+
+
+# ----------------------------------------------------------------------- per section
+def _threads() -> int | None:
+    """Threads for a section's cases: the Dask worker's own (one per worker process on the
+    embedded cluster), or all the cores in this process (None)."""
+    try:
+        from distributed import get_worker
+
+        worker = get_worker()
+    except (ImportError, ValueError):
+        return None
+    return max(1, int(getattr(worker, "nthreads", 1) or 1))
+
+
+def section_row(path: str | Path, params: FleetBatchParameters) -> dict[str, Any]:
+    """One section's row: :func:`pitchroll.fleet.road_summary` (what ``pitchroll fleet``
+    computes on the section alone) reduced to :data:`FLEET_COLUMNS`, with its hot spots
+    (``stretches``) and its warnings (``warnings``).
+
+    Raises
+    ------
+    PitchrollError
+        The file cannot be read or the fleet not mapped on it.
+    """
+    from pitchroll.fleet import road_summary
+
+    with warnings.catch_warnings(record=True) as said:  # recorded in the row instead
+        warnings.simplefilter("always")
+        info = road_summary(path, params.fleet, exponent=params.exponent,
+                            boundary=params.boundary, footprint_m=params.footprint_m,
+                            reading=params.reading, workers=_threads())
+    mean_correlation = info["repeatability"]["mean_correlation"]
+    return {
+        "profile": str(path),
+        "x_start_m": float(info["x_range_m"][0]),
+        "x_end_m": float(info["x_range_m"][1]),
+        "cases": int(info["cases"]),
+        "worst_5pct_damage_share": float(info["worst_5pct_damage_share"]),
+        "peak_amplification": float(info["peak_amplification"]),
+        "peak_at_m": float(info["peak_at_m"]),
+        "peak_wheel_path": int(info["peak_wheel_path"]),
+        "mean_amplification": float(info["mean_amplification"]),
+        "hotspots": int(info["hotspots"]),
+        "repeatability": math.nan if mean_correlation is None else float(mean_correlation),
+        "stretches": list(info["all_hotspots"]),
+        # what `pitchroll fleet` prints (the lift-off of the cases summed in one line)
+        "warnings": list(dict.fromkeys(" ".join(str(w.message).split()) for w in said)),
+    }
+
+
+def run_sections(paths: Sequence[str], params: FleetBatchParameters) -> dict[str, Any]:
+    """The fleet batch's task: a group of sections; one that fails becomes an error row.
+
+    Returns
+    -------
+    dict
+        ``files``, ``results`` (rows of :func:`section_row`), ``errors`` (as
+        :func:`pitchroll.batch.run_task`).
+    """
+    results: list[dict[str, Any]] = []
+    errors: list[dict[str, Any]] = []
+    for path in paths:
+        try:
+            results.append(section_row(path, params))
+        except Exception as exc:  # noqa: BLE001 - every per-section failure becomes a row
+            errors.append({"profile": str(path), "error": batch.error_text(exc)})
+    return {"files": list(paths), "results": results, "errors": errors}
+
+
+# ------------------------------------------------------------------------- the output
+class FleetOutputFolder(batch.OutputFolder):
+    """OUTDIR of a fleet batch: :class:`pitchroll.batch.OutputFolder` with the sections'
+    rows and tables (``fleet.csv``, ``worst_stretches.csv``, ``errors.csv``)."""
+
+    numeric_columns = FLEET_COLUMNS[1:]
+    units = FLEET_UNITS
+
+    def consolidate(self) -> tuple[int, int]:
+        """Write the tables from the parts, each atomically.
+
+        Returns
+        -------
+        (int, int)
+            Sections with results, sections with errors.
+        """
+        import pandas as pd
+
+        from pitchroll.fleet import worst_stretches
+        from pitchroll.names import column_name
+
+        results, errors = self.read_parts()
+        rows: list[dict[str, Any]] = []
+        summaries: list[dict[str, Any]] = []
+        for f in sorted(results):
+            for row in results[f]:
+                stretches, said = row.get("stretches"), row.get("warnings", [])
+                if not (isinstance(stretches, list)
+                        and all(isinstance(h, dict) for h in stretches)
+                        and isinstance(said, list)):
+                    raise batch.BatchError(
+                        f"{shown(self.parts)}: a part whose row for {shown(f)} has no list of "
+                        "stretches and warnings (not a fleet batch part); move it out to "
+                        "map the section again")
+                name = shown(row["profile"])
+                rows.append({**{c: row[c] for c in FLEET_COLUMNS}, "profile": name,
+                             "warnings": "; ".join(str(w) for w in said)})
+                summaries.append({"profile": name, "all_hotspots": stretches})
+        table = pd.DataFrame(rows, columns=[*FLEET_COLUMNS, "warnings"])
+        table = table.astype({"cases": "int64", "peak_wheel_path": "int64", "hotspots": "int64"})
+        table = table.rename(columns={c: column_name(c, u) for c, u in FLEET_UNITS.items()})
+        err = pd.DataFrame([errors[f] | {"profile": shown(f)} for f in sorted(errors)],
+                           columns=list(batch.ERROR_COLUMNS))
+        with atomic_path(self.path / "fleet.csv") as tmp:
+            table.to_csv(tmp, index=False, float_format="%.10g")
+        with atomic_path(self.path / "worst_stretches.csv") as tmp:
+            worst_stretches(summaries).to_csv(tmp, index=False, float_format="%.10g")
+        with atomic_path(self.path / "errors.csv") as tmp:
+            err.to_csv(tmp, index=False)
+        return len(results), len(errors)
+
+
+def run_fleet_batch(inputs: Sequence[str | Path], params: FleetBatchParameters,
+                    outdir: str | Path, *, sections_per_task: int = DEFAULT_SECTIONS_PER_TASK,
+                    **options: Any) -> batch.BatchSummary:
+    """Map the fleet on every section of `inputs` into `outdir`, resuming what an earlier
+    run left (:func:`pitchroll.batch.run_batch` with this module's task and tables).
+
+    Parameters
+    ----------
+    inputs : sequence of str or Path
+        Files, folders, glob patterns (:func:`pitchroll.batch.expand_inputs`).
+    params : FleetBatchParameters
+    outdir : str or Path
+    sections_per_task : int
+        Sections per Dask task, >= 1.
+    **options
+        Of :func:`pitchroll.batch.run_batch`: ``workers``, ``scheduler``, ``client``,
+        ``retry_errors``, ``progress``, ``on_task_done``, ``connect_timeout_s``,
+        ``in_process`` (default: at most :data:`IN_PROCESS_MAX_SECTIONS` sections to do
+        and no cluster asked for).
+
+    Returns
+    -------
+    pitchroll.batch.BatchSummary
+    """
+    options.setdefault("in_process_max_files", IN_PROCESS_MAX_SECTIONS)
+    return batch.run_batch(inputs, params, outdir, files_per_task=sections_per_task,
+                           task=run_sections, folder=FleetOutputFolder, **options)
+
+
+__all__ = ["FLEET_COLUMNS", "FLEET_UNITS", "FleetBatchParameters", "FleetOutputFolder",
+           "run_fleet_batch", "run_sections", "section_row"]

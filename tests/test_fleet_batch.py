@@ -1,0 +1,215 @@
+"""``pitchroll batch --fleet``: a fleet over many sections, in this process and on a real
+LocalCluster (2 worker processes, 1 thread each).
+
+The reference for every section is ``pitchroll fleet`` run on that section alone (its
+``summary.json``, ``map.csv`` and ``hotspots.csv``); the worst 5 % share and the peak are
+also recomputed here from the map's aggregate and amplification columns.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from click.testing import CliRunner
+
+from pitchroll import batch, fleet, fleet_batch
+from pitchroll.cli import main
+from pitchroll.errors import OptionError
+from pitchroll.io import write_profile
+from pitchroll.synthetic import synthesize
+
+FLEET = """\
+[fleet]
+name = "two types"
+
+[[fleet.vehicle]]
+name = "seed axle"
+vehicle = "seed-truck-axle"
+model = "axle"
+count = 120
+payload = [0.5, 1.0]
+payload_weights = [0.3, 0.7]
+speed_kmh = [60.0, 85.0]
+
+[[fleet.vehicle]]
+name = "seed pitch"
+vehicle = "seed-truck-axle"
+model = "bicycle"
+spacing = 5.0
+count = 80
+speed_kmh = [70.0]
+"""
+N_SECTIONS = 3
+SUMMARY_KEYS = ("worst_5pct_damage_share", "peak_amplification", "peak_at_m",
+                "peak_wheel_path", "mean_amplification", "hotspots")
+
+
+@pytest.fixture(scope="module")
+def network(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Three two-track sections of 250 m at 5 cm (ISO class B), a bad file, the fleet."""
+    root = tmp_path_factory.mktemp("network")
+    roads = root / "roads"
+    roads.mkdir()
+    for seed in range(N_SECTIONS):
+        road = synthesize(250.0, 0.05, iso_class="B", coherence="isotropic", seed=40 + seed,
+                          band_cycles_per_m=(0.02, 2.0))
+        write_profile(road, roads / f"section_{seed}.csv")
+    (roads / "broken.csv").write_text("distance_m,left_m\n0,0\n0.05,abc\n")
+    (root / "fleet.toml").write_text(FLEET)
+    return root
+
+
+def sections(network: Path) -> list[Path]:
+    return sorted((network / "roads").glob("section_*.csv"))
+
+
+@pytest.fixture(scope="module")
+def alone(network: Path, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """`pitchroll fleet` on each section alone: its output folder, by resolved path."""
+    out: dict[str, Path] = {}
+    for path in sections(network):
+        folder = tmp_path_factory.mktemp("alone") / path.stem
+        result = CliRunner().invoke(main, ["fleet", str(path), "--fleet",
+                                           str(network / "fleet.toml"), "--out", str(folder)])
+        assert result.exit_code == 0, result.output
+        out[str(path.resolve())] = folder
+    return out
+
+
+@pytest.fixture(scope="module")
+def in_process(network: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("batch") / "out"
+    result = CliRunner().invoke(main, ["batch", str(network / "roads"), "--fleet",
+                                       str(network / "fleet.toml"), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert f"{N_SECTIONS} sections with fleet summaries, 1 with errors" in result.output
+    assert "mapped in this process" in result.output
+    return out
+
+
+def test_each_section_equals_pitchroll_fleet_on_it_alone(
+        in_process: Path, alone: dict[str, Path]) -> None:
+    table = pd.read_csv(in_process / "fleet.csv", keep_default_na=False)
+    assert list(table.columns) == [*fleet_batch.FLEET_COLUMNS, "warnings"]
+    assert sorted(table["profile"]) == sorted(alone)
+    for _, row in table.iterrows():
+        folder = alone[row["profile"]]
+        info = json.loads((folder / "summary.json").read_text())
+        for key in SUMMARY_KEYS:
+            assert row[key] == pytest.approx(info[key], rel=1e-9, abs=0), key
+        assert row["cases"] == info["cases"] == 5
+        assert row["repeatability"] == pytest.approx(
+            info["repeatability"]["mean_correlation"], rel=1e-9)
+        assert [row["x_start_m"], row["x_end_m"]] == pytest.approx(info["x_range_m"])
+        # independent of the summary's code: from the map's columns
+        fmap = pd.read_csv(folder / "map.csv")
+        share = 0.0
+        for _, path in fmap.groupby("wheel_path"):
+            a = np.sort(path["aggregate"].to_numpy())[::-1]
+            share += a[: round(0.05 * a.size)].sum()
+        assert row["worst_5pct_damage_share"] == pytest.approx(
+            share / fmap["aggregate"].sum(), rel=1e-9)
+        peak = fmap.loc[fmap["amplification"].idxmax()]
+        assert row["peak_amplification"] == pytest.approx(peak["amplification"], rel=1e-9)
+        assert (row["peak_at_m"], row["peak_wheel_path"]) == pytest.approx(
+            (peak["x_m"], peak["wheel_path"]))
+
+
+def test_worst_stretches_rank_every_sections_hot_spots(
+        in_process: Path, alone: dict[str, Path]) -> None:
+    stretches = pd.read_csv(in_process / "worst_stretches.csv")
+    total = 0
+    for profile, folder in alone.items():
+        own = pd.read_csv(folder / "hotspots.csv")
+        mine = stretches[stretches["profile"] == profile].sort_values("rank_in_profile")
+        total += len(own)
+        assert list(mine["rank_in_profile"]) == list(own["rank"])
+        for column in ("wheel_path", "start_m", "end_m", "peak_m", "peak_amplification",
+                       "damage_share", "top_contributor_share"):
+            np.testing.assert_allclose(mine[column], own[column], rtol=1e-9, err_msg=column)
+        assert list(mine["top_contributor"]) == list(own["top_contributor"])
+    assert len(stretches) == total > N_SECTIONS
+    assert list(stretches["rank"]) == list(range(1, total + 1))
+    assert np.all(np.diff(stretches["peak_amplification"].to_numpy()) <= 0)
+    errors = pd.read_csv(in_process / "errors.csv")
+    assert [Path(p).name for p in errors["profile"]] == ["broken.csv"]
+
+
+def test_rerun_resumes_without_doubling(in_process: Path, network: Path,
+                                        tmp_path: Path) -> None:
+    out = tmp_path / "copy"
+    import shutil
+
+    shutil.copytree(in_process, out)
+    before = {name: (out / name).read_bytes() for name in fleet_batch.OUTPUT_FILES}
+    params = fleet_batch.FleetBatchParameters(fleet.load_fleet(network / "fleet.toml"))
+    again = fleet_batch.run_fleet_batch([network / "roads"], params, out)
+    assert (again.n_skipped, again.n_done, again.n_results, again.n_errors) == (
+        N_SECTIONS + 1, 0, N_SECTIONS, 1)
+    assert {name: (out / name).read_bytes() for name in before} == before
+    parts = sorted((out / "parts").glob("*.json"))
+    assert len(parts) == N_SECTIONS + 1  # one section per task
+    lost = next(p for p in parts if "section_1" in p.read_text())
+    lost.unlink()  # a task that never finished: only it is done again
+    redo = fleet_batch.run_fleet_batch([network / "roads"], params, out)
+    assert (redo.n_skipped, redo.n_done) == (N_SECTIONS, 1)
+    assert {name: (out / name).read_bytes() for name in before} == before
+
+
+def test_local_cluster_gives_the_same_tables(in_process: Path, network: Path,
+                                             tmp_path: Path) -> None:
+    params = fleet_batch.FleetBatchParameters(fleet.load_fleet(network / "fleet.toml"))
+    summary = fleet_batch.run_fleet_batch([network / "roads"], params, tmp_path / "out",
+                                          workers=2)
+    assert summary.where == "embedded cluster"
+    assert (summary.n_results, summary.n_errors) == (N_SECTIONS, 1)
+    for name in ("fleet.csv", "worst_stretches.csv"):
+        mine = pd.read_csv(tmp_path / "out" / name, keep_default_na=False)
+        ref = pd.read_csv(in_process / name, keep_default_na=False)
+        pd.testing.assert_frame_equal(mine, ref, check_exact=False, rtol=1e-12)
+
+
+def test_parameters_recorded_and_other_runs_refused(in_process: Path, network: Path,
+                                                    tmp_path: Path) -> None:
+    record = json.loads((in_process / "run.json").read_text())
+    assert record["parameters"]["kind"] == "fleet"
+    assert record["parameters"]["fleet"]["types"][0]["vehicle"]["sprung_mass"] > 0
+    assert record["units"]["peak_at_m"] == "m"
+    changed = tmp_path / "fleet.toml"
+    changed.write_text(FLEET.replace("count = 80", "count = 81"))
+    other = fleet_batch.FleetBatchParameters(fleet.load_fleet(changed))
+    with pytest.raises(OptionError, match=r"other parameters \(fleet \(its vehicles"):
+        fleet_batch.run_fleet_batch([network / "roads"], other, in_process)
+    one = batch.BatchParameters(fleet.load_fleet(changed).entries[0].vehicle, "axle", 20.0)
+    with pytest.raises(OptionError, match="a fleet batch there"):
+        batch.run_batch([network / "roads"], one, in_process)
+    single = tmp_path / "single"
+    batch.run_batch(sections(network)[:1], one, single)
+    with pytest.raises(OptionError, match="a single-vehicle batch there"):
+        fleet_batch.run_fleet_batch([network / "roads"], other, single)
+
+
+@pytest.mark.parametrize(("extra", "needle"), [
+    (["--speed", "80"], "--speed does not apply with --fleet"),
+    (["--model", "axle"], "--model does not apply with --fleet"),
+    (["--exponent", "0"], "--exponent must be a number > 0"),
+])
+def test_cli_refuses_in_one_line(network: Path, tmp_path: Path, extra: list[str],
+                                 needle: str) -> None:
+    result = CliRunner().invoke(main, ["batch", str(network / "roads"), "--fleet",
+                                       str(network / "fleet.toml"), "--out",
+                                       str(tmp_path / "out"), *extra])
+    assert result.exit_code == 2
+    assert result.output.count("\n") == 1 and needle in result.output
+    assert not (tmp_path / "out").exists()
+
+
+def test_cli_exponent_without_fleet_refused(network: Path, tmp_path: Path) -> None:
+    result = CliRunner().invoke(main, ["batch", str(network / "roads"), "--model", "axle",
+                                       "--speed", "60", "--exponent", "3", "--out",
+                                       str(tmp_path / "out")])
+    assert result.exit_code == 2 and "--exponent applies with --fleet only" in result.output

@@ -154,10 +154,20 @@ _GH_NODES = 96
 
 
 # --------------------------------------------------------------------------- checks
+#: Largest damage exponent accepted [-]: power-law exponents of pavement damage lie between
+#: about 2 and 12 (4 for the AASHO fourth-power law, up to 6-12 for some fatigue and rutting
+#: criteria); 20 leaves room, and keeps (P / P_ref)^n of a 5-times overload (5^20 = 1e14)
+#: far from floating-point overflow.
+MAX_EXPONENT = 20.0
+
+
 def _check_exponent(exponent: float) -> float:
     n = float(exponent)
-    if not (math.isfinite(n) and n > 0):
-        raise OptionError(f"damage exponent must be a number > 0, got {exponent!r}")
+    if not (math.isfinite(n) and 0 < n <= MAX_EXPONENT):
+        raise OptionError(
+            f"damage exponent must be a number in (0, {MAX_EXPONENT:g}] (pavement damage laws "
+            f"use 2-12), got {exponent!r}"
+        )
     return n
 
 

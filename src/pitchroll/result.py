@@ -16,6 +16,25 @@ CONTACT_LABELS: dict[str, tuple[str, ...]] = {
 }
 
 
+def check_finite(source: str, **arrays: Any) -> None:
+    """Refuse a result whose statistics are not finite numbers (an input at the edge of what
+    floating point holds): nothing NaN or infinite is ever printed or written.
+
+    Raises
+    ------
+    pitchroll.errors.OptionError
+        Naming the profile and the quantity.
+    """
+    from pitchroll.errors import OptionError
+
+    for name, values in arrays.items():
+        if values is not None and not np.all(np.isfinite(values)):
+            raise OptionError(
+                f"{source}: the computed {name} is not a finite number: the inputs (speed, "
+                "vehicle, profile) are outside what the model can evaluate in floating point"
+            )
+
+
 @dataclass(frozen=True)
 class Result:
     """Dynamic pavement forces of one vehicle on one profile at one speed.
@@ -99,6 +118,10 @@ class Result:
     lift_off_fraction: NDArray[np.float64] | None = None
     warnings: tuple[str, ...] = ()
     extras: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        check_finite(self.source, force_std_N=self.force_std_N,
+                     rate_std_N_per_s=self.rate_std_N_per_s, static_load_N=self.static_load_N)
 
     @property
     def labels(self) -> tuple[str, ...]:

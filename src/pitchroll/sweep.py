@@ -122,6 +122,12 @@ class SweepResult:
     warnings: tuple[str, ...] = ()
     solver: str = "spectral"
 
+    def __post_init__(self) -> None:
+        from pitchroll.result import check_finite
+
+        check_finite(", ".join(self.profiles), force_std_N=self.force_std_N,
+                     rate_std_N_per_s=self.rate_std_N_per_s)
+
     @property
     def dlc(self) -> NDArray[np.float64]:
         """Dynamic load coefficient [-]."""
@@ -301,6 +307,12 @@ def run_sweep(
         for sp in spacings:
             bnd.check_spacing(profile, sp)
 
+    from pitchroll.limits import check_grid
+
+    points = float(len(profiles)) * len(speeds)
+    for values in grid.values():
+        points *= len(values)
+    check_grid(points, "the sweep grid (profiles x speeds x every swept value)")
     names = list(grid)
     vnames = [n for n in names if n != "spacing_m"]
     # beta innermost: the periodic fast path evaluates all betas of a set at once
@@ -708,13 +720,21 @@ def range_values(text: str, option: str) -> list[float]:
             parts = text.split(":")
             if len(parts) != 3:
                 raise ValueError
-            start, stop = float(parts[0]), float(parts[1])
-            n = int(parts[2])
+            from pitchroll.numbers import parse_number
+
+            start, stop = parse_number(parts[0], option), parse_number(parts[1], option)
+            count = parts[2].strip()
+            if not (count.isascii() and count.isdigit()):
+                raise OptionError(f"{option}: N in START:STOP:N must be a whole number, "
+                                  f"got {parts[2]!r}")
+            n = int(count)
             if n < 1 or n > 100_000:
                 raise OptionError(f"{option}: N in START:STOP:N must be 1-100000, got {n}")
             values = list(np.linspace(start, stop, n))
         else:
-            values = [float(t) for t in text.split(",") if t.strip() != ""]
+            from pitchroll.numbers import parse_number
+
+            values = [parse_number(t, option) for t in text.split(",") if t.strip() != ""]
     except ValueError:
         raise OptionError(
             f"{option}: expected START:STOP:N or V1,V2,..., got {text!r}"

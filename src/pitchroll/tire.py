@@ -48,9 +48,11 @@ MAX_FOOTPRINT_M = 2.0
 
 def check_footprint(value: Any, where: str = "--footprint") -> float:
     """A footprint length [m] in [0, :data:`MAX_FOOTPRINT_M`], or an :class:`OptionError`."""
+    from pitchroll.numbers import parse_number
+
     try:
-        number = float(value)
-    except (TypeError, ValueError):
+        number = parse_number(value, where)
+    except OptionError:
         raise OptionError(
             f"{where} must be a footprint length in [0, {MAX_FOOTPRINT_M:g}] m, got {value!r}"
         ) from None

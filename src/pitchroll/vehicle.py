@@ -43,6 +43,26 @@ _PAIR_FIELDS = (
 )
 _POSITIVE = ("sprung_mass", "unsprung_mass", "suspension_stiffness", "tire_stiffness")
 _NON_NEGATIVE = ("suspension_damping", "tire_damping", "tire_footprint")
+#: Plausible range of every numeric field (low, high, unit) and why: wide enough for a per-unit
+#: model (the IRI golden car has a sprung mass of 1 kg and stiffnesses per kg) and for any road
+#: vehicle, narrow enough that a unit mistake (N/mm for N/m, t for kg) or a number like 1e-300
+#: that would underflow the model's frequencies is refused instead of printing NaN.
+PLAUSIBLE_RANGES: dict[str, tuple[float, float, str]] = {
+    "sprung_mass": (1e-3, 1e6, "kg: a per-unit model (1 kg) to a 1000 t body"),
+    "unsprung_mass": (1e-4, 1e5, "kg"),
+    "suspension_stiffness": (1e-3, 1e10, "N/m"),
+    "suspension_damping": (0.0, 1e9, "N s/m"),
+    "tire_stiffness": (1e-3, 1e10, "N/m"),
+    "tire_damping": (0.0, 1e9, "N s/m"),
+    "tire_footprint": (0.0, 2.0, "m: a contact patch is well under 2 m"),
+    "alpha": (0.0, 1.0, "-: the load lies between the contacts"),
+    "beta": (0.0, 100.0, "-: (r_G / l)^2; a body's radius of gyration is not 10 l"),
+}
+#: Natural frequencies of a corner must lie in these bands [Hz], the suspension on the whole
+#: sprung mass (body bounce: 0.5-4 Hz on road vehicles) and the tire on the unsprung mass
+#: (wheel hop: 8-20 Hz): outside them a stiffness or a mass is in the wrong unit.
+PLAUSIBLE_FREQUENCY_HZ = {"suspension_stiffness": (0.05, 50.0), "tire_stiffness": (1.0, 300.0)}
+
 #: Longest tire footprint a vehicle may state [m] (:data:`pitchroll.tire.MAX_FOOTPRINT_M`).
 _MAX_FOOTPRINT_M = 2.0
 #: The default tire footprint [m] (:data:`pitchroll.tire.DEFAULT_FOOTPRINT_M`).
@@ -182,6 +202,29 @@ def _validate(v: Vehicle, where: str) -> None:
                 raise VehicleError(f"{where}: field '{key}' must be > 0, got {x!r}")
             if key in _NON_NEGATIVE and x < 0:
                 raise VehicleError(f"{where}: field '{key}' must be >= 0, got {x!r}")
+    for key, (low, high, why) in PLAUSIBLE_RANGES.items():
+        value = getattr(v, key)
+        for x in value if isinstance(value, tuple) else (value,):
+            if not low <= x <= high and key not in ("alpha", "tire_footprint"):
+                raise VehicleError(
+                    f"{where}: field '{key}' = {x!r} is outside its plausible range "
+                    f"[{low:g}, {high:g}] {why}"
+                )
+    for i in range(2):
+        checks = (
+            ("suspension_stiffness", v.suspension_stiffness[i], "sprung_mass",
+             v.sprung_mass),
+            ("tire_stiffness", v.tire_stiffness[i], "unsprung_mass", v.unsprung_mass[i]),
+        )
+        for k_name, k, m_name, m in checks:
+            f_hz = math.sqrt(k / m) / (2.0 * math.pi)
+            lo_hz, hi_hz = PLAUSIBLE_FREQUENCY_HZ[k_name]
+            if not lo_hz <= f_hz <= hi_hz:
+                raise VehicleError(
+                    f"{where}: field '{k_name}' = {k!r} on '{m_name}' = {m!r} makes a natural "
+                    f"frequency of {f_hz:.3g} Hz, outside the plausible {lo_hz:g}-{hi_hz:g} Hz "
+                    "(a unit mistake?)"
+                )
     for x in v.tire_footprint:
         if x > _MAX_FOOTPRINT_M:
             raise VehicleError(

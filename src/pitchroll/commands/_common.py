@@ -15,6 +15,7 @@ import click
 
 from pitchroll.conditioning import DEFAULT_SPIKES
 from pitchroll.errors import OptionError, PitchrollError
+from pitchroll.numbers import NUMBER
 from pitchroll.profile import GLITCH_DETECTOR
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -74,22 +75,39 @@ def handle_errors(func: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
+#: Slowest and fastest speeds accepted [km/h]: from a walking pace (below it a heavy vehicle's
+#: dynamic load is quasi-static and the time-domain step dx / v grows without bound) to well
+#: above any road's limit.
+MIN_SPEED_KMH = 0.5
+MAX_SPEED_KMH = 300.0
+
+
 def speed_m_s(speed_kmh: str | float, option: str = "--speed") -> float:
     """Parse a speed in km/h and return it in m/s, refusing non-numbers and <= 0."""
     from pitchroll.errors import OptionError
+    from pitchroll.numbers import parse_number
 
-    try:
-        value = float(speed_kmh)
-    except (TypeError, ValueError):
-        raise OptionError(f"{option} must be a number of km/h > 0, got {speed_kmh!r}") from None
-    if not math.isfinite(value) or value <= 0 or value > 1000:
-        raise OptionError(f"{option} must be a number of km/h in (0, 1000], got {speed_kmh!r}")
+    value = parse_number(speed_kmh, option)
+    if not MIN_SPEED_KMH <= value <= MAX_SPEED_KMH:
+        raise OptionError(
+            f"{option} must be a speed in [{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h, "
+            f"got {speed_kmh!r}"
+        )
     return value / 3.6
 
 
 def emit_json(obj: Any) -> None:
-    """Write one JSON object on stdout."""
-    click.echo(json.dumps(obj, indent=None, allow_nan=False))
+    """Write one JSON object on stdout; a NaN or infinity anywhere in it is refused (one line,
+    exit 2) rather than written as the invalid JSON tokens ``NaN``/``Infinity``."""
+    from pitchroll.errors import OptionError
+
+    try:
+        text = json.dumps(obj, indent=None, allow_nan=False)
+    except ValueError:
+        raise OptionError(
+            "the result holds a value that is not a finite number; nothing was printed"
+        ) from None
+    click.echo(text)
 
 
 #: The one default contact spacing l of the bicycle (pitch) model [m], in every command
@@ -118,7 +136,7 @@ def boundary_option(func: F) -> F:
 
 def spacing_option(func: F) -> F:
     """``--spacing M`` [m]: the bicycle model's contact spacing (see :func:`resolve_spacing`)."""
-    return click.option("--spacing", type=float, default=None, metavar="M",
+    return click.option("--spacing", type=NUMBER, default=None, metavar="M",
                         help=_SPACING_HELP)(func)
 
 
@@ -269,10 +287,10 @@ def vehicle_file_option(func: F) -> F:
 def vehicle_options(func: F) -> F:
     """``--vehicle`` (TOML file or preset), ``--alpha``, ``--beta`` overrides."""
     func = click.option(
-        "--beta", type=float, default=None, help="Override beta = (r_G/l)^2 [-], >= 0."
+        "--beta", type=NUMBER, default=None, help="Override beta = (r_G/l)^2 [-], >= 0."
     )(func)
     func = click.option(
-        "--alpha", type=float, default=None, help="Override alpha, load position [-] in [0, 1]."
+        "--alpha", type=NUMBER, default=None, help="Override alpha, load position [-] in [0, 1]."
     )(func)
     return vehicle_file_option(func)
 

@@ -19,13 +19,14 @@ from pitchroll.commands._common import (
     vehicle_model_options,
     vehicle_options,
 )
+from pitchroll.numbers import NUMBER
 
 
 @click.command("analyze")
 @click.argument("profile", type=click.Path(dir_okay=True))
 @vehicle_options
 @vehicle_model_options
-@click.option("--lead-in", "lead_in_m", type=float, default=None, help="Lead-in excluded [m].")
+@click.option("--lead-in", "lead_in_m", type=NUMBER, default=None, help="Lead-in excluded [m].")
 @solver_option("spectral", "time-domain", "nonlinear")
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
 @click.option(

@@ -20,6 +20,7 @@ from pitchroll.commands._common import (
     vehicle_options,
 )
 from pitchroll.errors import OptionError
+from pitchroll.numbers import NUMBER
 
 
 def _positive(value: float, option: str, what: str) -> float:
@@ -44,15 +45,15 @@ def _check_plot_path(path: str) -> None:
 @vehicle_options
 @vehicle_model_options
 @click.option(
-    "--exponent", type=float, default=4.0, show_default=True,
+    "--exponent", type=NUMBER, default=4.0, show_default=True,
     help="Damage exponent n [-], > 0 (4: AASHO fourth-power law).",
 )
 @click.option(
-    "--payload-factor", type=float, default=1.0, show_default=True,
+    "--payload-factor", type=NUMBER, default=1.0, show_default=True,
     help="Payload multiplier F [-], > 0 (1 = legal load).",
 )
 @click.option(
-    "--payload-fraction", type=float, default=0.6, show_default=True,
+    "--payload-fraction", type=NUMBER, default=0.6, show_default=True,
     help="Share of the legal sprung mass that is payload [-], in [0, 1).",
 )
 @click.option(
@@ -60,11 +61,11 @@ def _check_plot_path(path: str) -> None:
     help="How the payload lies (beta 1/12, 0.005, 1/4); default: keep the vehicle's beta.",
 )
 @click.option(
-    "--structural-number", type=float, default=5.0, show_default=True,
+    "--structural-number", type=NUMBER, default=5.0, show_default=True,
     help="AASHTO structural number SN [-] for the LEF.",
 )
 @click.option(
-    "--terminal-serviceability", type=float, default=2.5, show_default=True,
+    "--terminal-serviceability", type=NUMBER, default=2.5, show_default=True,
     help="AASHTO terminal serviceability p_t [-], in [1.5, 4.2).",
 )
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
@@ -105,6 +106,11 @@ def command(
     except click.BadParameter as exc:
         raise OptionError(f"option --speed {exc.message}") from None
     _positive(exponent, "--exponent", "a number")
+    from pitchroll.damage import MAX_EXPONENT
+
+    if exponent > MAX_EXPONENT:
+        raise OptionError(f"--exponent must be a number in (0, {MAX_EXPONENT:g}] (pavement "
+                          f"damage laws use 2-12), got {exponent!r}")
     _positive(payload_factor, "--payload-factor", "a number")
     if not (math.isfinite(payload_fraction) and 0 <= payload_fraction < 1):
         raise OptionError(f"option --payload-fraction must lie in [0, 1), got {payload_fraction!r}")

@@ -15,6 +15,7 @@ from pitchroll.commands._common import (
     profile_reading,
     read_profile_file,
 )
+from pitchroll.numbers import NUMBER
 
 BOUNDARY_CHOICE = click.Choice(["closed", "lead-in", "periodic"])
 
@@ -50,7 +51,7 @@ def footprint_from_context() -> float | None:
               help="Fleet TOML file ([[fleet.vehicle]] tables; docs/fleets.md).")
 @click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False),
               help="Output folder (created; one subfolder per profile when several).")
-@click.option("--exponent", type=float, default=4.0, show_default=True,
+@click.option("--exponent", type=NUMBER, default=4.0, show_default=True,
               help="Damage exponent n of the aggregate force [-], > 0.")
 @fleet_options
 @click.option("--scheduler", default=None, metavar="ADDRESS",

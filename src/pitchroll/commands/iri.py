@@ -20,9 +20,12 @@ def parse_number(value: str | None, option: str, *, positive: bool = False) -> f
     if value is None:
         return None
     allowed = "a number > 0" if positive else "a number"
+    from pitchroll.errors import OptionError
+    from pitchroll.numbers import parse_number
+
     try:
-        number = float(value)
-    except ValueError:
+        number = parse_number(value, option)
+    except OptionError:
         number = math.nan
     if not math.isfinite(number) or (positive and number <= 0):
         fail(f"{option}: got {value!r}; allowed: {allowed}")

@@ -20,6 +20,7 @@ from pitchroll.commands._common import (
     speed_m_s,
     vehicle_file_option,
 )
+from pitchroll.numbers import NUMBER
 
 
 @click.command("sweep")
@@ -42,7 +43,7 @@ from pitchroll.commands._common import (
     help="Sweep any vehicle field, e.g. --set tire_stiffness=2e6:4e6:5 (repeatable).",
 )
 @boundary_option
-@click.option("--lead-in", "lead_in_m", type=float, default=None, help="Fixed lead-in [m].")
+@click.option("--lead-in", "lead_in_m", type=NUMBER, default=None, help="Fixed lead-in [m].")
 @click.option("--json", "as_json", is_flag=True, help="Points as JSON on stdout.")
 @click.option("--out", "out_path", type=click.Path(), default=None,
               help="Write the results: .nc, .csv or .xlsx (then stdout gets one summary line, "
@@ -124,6 +125,12 @@ def command(
         if Path(out_path).suffix.lower() not in (".nc", ".csv", ".xlsx"):
             raise OptionError(f"--out {out_path}: unknown output type "
                               f"'{Path(out_path).suffix}'; allowed: .nc, .csv, .xlsx")
+    from pitchroll.limits import check_grid
+
+    points = float(len(profiles)) * len(speeds)
+    for values in grid.values():
+        points *= len(values)
+    check_grid(points, "the sweep grid (profiles x speeds x every swept value)")  # before reading
     vehicle = load_vehicle_with_overrides(vehicle_spec)
     roads = [read_profile_file(p, units) for p in profiles]
     result = run_sweep(roads, vehicle, model, speeds, grid, boundary=boundary,

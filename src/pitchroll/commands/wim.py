@@ -11,15 +11,16 @@ from pitchroll.commands._common import (
     read_profile_file,
 )
 from pitchroll.commands.fleet import fleet_options, footprint_from_context
+from pitchroll.numbers import NUMBER
 
 
 @click.command("wim")
 @click.argument("profile", type=click.Path(dir_okay=True))
-@click.option("--at", "at_m", type=float, required=True, help="Chainage X of the scale [m].")
+@click.option("--at", "at_m", type=NUMBER, required=True, help="Chainage X of the scale [m].")
 @click.option("--fleet", "fleet_path", default=None, type=click.Path(dir_okay=False),
               help="Fleet TOML file [default: the bundled example fleet; its pitch-plane "
               "version on a one-track profile].")
-@click.option("--half-width", "half_width_m", type=float, default=100.0, show_default=True,
+@click.option("--half-width", "half_width_m", type=NUMBER, default=100.0, show_default=True,
               help="Search X +- this distance for the best place [m].")
 @click.option("--out", "out_path", default=None, type=click.Path(dir_okay=False),
               help="Write the stretch (x_m, GVW error mean and std, axle ratio std) to CSV.")

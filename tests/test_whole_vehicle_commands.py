@@ -187,6 +187,16 @@ def test_cli_damage_whole_vehicle_json(tmp_path: Path) -> None:
     assert rel(data["axle_equivalency_dynamic"], eq.axle_dynamic) < 1e-12
 
 
+def test_cli_damage_whole_vehicle_table_and_plot(tmp_path: Path) -> None:
+    prof = write_profile(tmp_path / "road.csv", tracks=1)
+    png = tmp_path / "damage.png"
+    out = CliRunner().invoke(main, ["damage", str(prof), "--vehicle", "vbi2d-2a3",
+                                    "--speed", "72", "--plot", str(png)])
+    assert out.exit_code == 0, out.output
+    assert png.stat().st_size > 0
+    assert "tridem (axles 3-5)" in out.stdout and "wheel path (all axles)" in out.stdout
+
+
 @pytest.mark.parametrize("extra", [["--payload-factor", "1.5"], ["--spacing", "4"],
                                    ["--model", "axle"], ["--distribution", "uniform"]])
 def test_cli_damage_whole_vehicle_refusals(tmp_path: Path, extra: list[str]) -> None:

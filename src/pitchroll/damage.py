@@ -816,9 +816,14 @@ class VehicleEquivalency:
         }
 
     def table(self) -> str:
-        """Per axle and per group, fixed width."""
-        lines = [f"{'axle':>8}  {'static load [N]':>15}  {'equiv static':>12}  "
-                 f"{'equiv dyn':>10}  {'dyn/static':>10}"]
+        """Per wheel, per axle and per group, fixed width."""
+        wid = max(8, *(len(w) for w in self.wheel_labels))
+        lines = [f"{'wheel':>{wid}}  {'equiv static':>12}  {'equiv dyn':>10}"]
+        for i, label in enumerate(self.wheel_labels):
+            lines.append(f"{label:>{wid}}  {self.wheel_static[i]:>12.4f}  "
+                         f"{self.wheel_dynamic[i]:>10.4f}")
+        lines += ["", f"{'axle':>8}  {'static load [N]':>15}  {'equiv static':>12}  "
+                  f"{'equiv dyn':>10}  {'dyn/static':>10}"]
         for i, label in enumerate(self.axle_labels):
             lines.append(f"{label:>8}  {self.axle_load_N[i]:>15.1f}  "
                          f"{self.axle_static[i]:>12.4f}  {self.axle_dynamic[i]:>10.4f}  "

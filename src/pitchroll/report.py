@@ -518,7 +518,8 @@ def _write_all(
     roughness_table = _roughness_frame(roads)
     stats_table = _statistics_frame(roads)
     roughness_table.to_csv(folder / "roughness.csv", index=False, float_format="%.10g")
-    stats_table.to_csv(folder / "statistics.csv", index=False, float_format="%.10g")
+    if len(stats_table):  # none for a whole vehicle alone (its own vehicle_statistics.csv)
+        stats_table.to_csv(folder / "statistics.csv", index=False, float_format="%.10g")
     fleet_html = ""
     if fleet is not None:  # pitchroll.fleet: per road the map, summary and worst stretches
         from pitchroll.fleet import report_section

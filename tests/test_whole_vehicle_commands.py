@@ -324,3 +324,20 @@ def test_report_gives_the_nonlinear_answer_where_wheels_lift_off(tmp_path: Path)
     bodies = pd.read_csv(page.parent / "vehicle_bodies.csv")
     assert list(bodies["body"]) == [b["name"] for b in lin.extras["bodies"]]
     assert rel(bodies["bounce_rms_m"], [b["bounce_rms_m"] for b in lin.extras["bodies"]]) < 1e-9
+
+
+@pytest.mark.parametrize(("command", "vehicle", "extra"), [
+    ("batch", "vbi2d-2a3-3d", ["--spacing", "4"]),
+    ("batch", "seed-truck-axle", ["--model", "vehicle"]),
+    ("batch", "seed-truck-axle", []),                    # two-contact: --model is needed
+    ("batch", "vbi2d-2a3-3d", ["--model", "bicycle"]),
+    ("report", "vbi2d-2a3-3d", ["--spacing", "4"]),
+])
+def test_cli_whole_vehicle_option_refusals(tmp_path: Path, command: str, vehicle: str,
+                                           extra: list[str]) -> None:
+    prof = write_profile(tmp_path / "road.csv")
+    out = CliRunner().invoke(main, [command, str(prof), "--vehicle", vehicle, "--speed", "72",
+                                    "--out", str(tmp_path / "out"), *extra])
+    assert out.exit_code == 2, out.output
+    assert out.output.startswith("pitchroll: error:") and out.output.count("\n") == 1
+    assert not (tmp_path / "out").exists()  # nothing written

@@ -94,9 +94,9 @@ def test_damage_of_the_axle_as_a_whole_vehicle_is_the_axle_models() -> None:
     assert abs(eq.esal_dynamic - ref.esal.dynamic) < 1e-10 * ref.esal.dynamic
 
 
-def test_damage_of_the_bicycle_as_a_whole_vehicle_is_the_bicycle_models() -> None:
+@pytest.mark.parametrize("spacing", [5.0, 3.73])  # 100 samples at 0.05 m; between samples
+def test_damage_of_the_bicycle_as_a_whole_vehicle_is_the_bicycle_models(spacing: float) -> None:
     prof = road(tracks=1)
-    spacing = 5.0  # 100 samples at 0.05 m
     ref = dmg.assess(spectral.analyze(prof, SEED, "bicycle", SPEED, spacing_m=spacing))
     got = dmg.assess(multibody.analyze(prof, bicycle_description(SEED, spacing), SPEED))
     assert rel(got.factors.dynamic, ref.factors.dynamic) < 1e-10

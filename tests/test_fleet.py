@@ -184,7 +184,8 @@ def test_lead_in_counts_the_window_only(smooth_road: RoadProfile) -> None:
 def test_road_loads_dataset(smooth_road: RoadProfile) -> None:
     r = analyze(smooth_road, SEED, "axle", 80 / 3.6, footprint_m=0.0)
     ds = fleet.road_loads(r)
-    assert ds["load"].dims == ("wheel", "x")
+    assert ds["load"].dims == ("contact", "x")  # the glossary's coordinate and labels
+    assert list(ds["contact"].values) == ["left", "right"]
     assert ds["load"].attrs["units"] == "N" and ds["x"].attrs["units"] == "m"
     assert list(ds["wheel_path"].values) == [1, 2]
 

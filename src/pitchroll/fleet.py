@@ -103,6 +103,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError, field_validator, mo
 
 from pitchroll.damage import DEFAULT_EXPONENT, DEFAULT_PAYLOAD_FRACTION, STANDARD_AXLE_N
 from pitchroll.errors import OptionError, PitchrollError, VehicleError
+from pitchroll.names import QUANTITIES
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
 
@@ -650,22 +651,26 @@ class WheelLoads:
             self.load_N.shape[1])), dtype=float)
 
     def to_dataset(self) -> Any:
-        """An ``xarray.Dataset`` with dims (wheel, x): ``load`` [N], ``static_load`` [N],
-        coordinates ``wheel_path`` and ``offset`` [m] per wheel."""
+        """An ``xarray.Dataset`` with dims (contact, x), names and units from the glossary
+        (:mod:`pitchroll.names`): ``load`` [N], ``static_load`` [N]; coordinates
+        ``contact`` (the contact labels: ``left``, ``axle 1 left`` ...), ``x`` [m], and per
+        contact ``wheel_path`` and ``offset`` [m]."""
         import xarray as xr
+
+        from pitchroll.names import netcdf_attrs
 
         return xr.Dataset(
             {
-                "load": (("wheel", "x"), self.load_N,
-                         {"units": "N", "long_name": "total tire load at road position x"}),
-                "static_load": (("wheel",), self.static_load_N, {"units": "N"}),
+                "load": (("contact", "x"), self.load_N, netcdf_attrs("load")),
+                "static_load": (("contact",), self.static_load_N, netcdf_attrs("static_load")),
             },
             coords={
-                "wheel": list(self.labels),
-                "x": ("x", self.x_m, {"units": "m", "long_name": "road position"}),
-                "wheel_path": ("wheel", np.array(self.track, dtype=int), {"units": "1"}),
-                "offset": ("wheel", np.array(self.offset_m, dtype=float),
-                           {"units": "m", "long_name": "distance behind the first axle"}),
+                "contact": ("contact", list(self.labels), {"long_name": "contact label"}),
+                "x": ("x", self.x_m, netcdf_attrs("x")),
+                "wheel_path": ("contact", np.array(self.track, dtype=int),
+                               netcdf_attrs("wheel_path")),
+                "offset": ("contact", np.array(self.offset_m, dtype=float),
+                           {"units": "m", "long_name": "distance behind the first contact"}),
             },
             attrs={"periodic": int(self.periodic)},
         )
@@ -1048,30 +1053,29 @@ class FleetMap:
         return float(self.x_m[1] - self.x_m[0]) if self.x_m.size > 1 else float("nan")
 
     def to_dataset(self) -> Any:
-        """The map as an ``xarray.Dataset`` (wheel_path, x) with units in attrs."""
+        """The map as an ``xarray.Dataset`` (wheel_path, x), names and units (``units``
+        attributes, ``-`` for dimensionless) from the glossary (:mod:`pitchroll.names`)."""
         import xarray as xr
 
+        from pitchroll.names import netcdf_attrs
+
+        path_x = ("wheel_path", "x")
         return xr.Dataset(
             {
-                "mean_load": (("wheel_path", "x"), self.mean_load_N,
-                              {"units": "N", "long_name": "weighted mean load of all passages"}),
-                "p95_load": (("wheel_path", "x"), self.p95_load_N,
-                             {"units": "N", "long_name": "weighted 95th percentile load"}),
-                "aggregate": (("wheel_path", "x"), self.aggregate, {
-                    "units": "1", "long_name": "aggregate force sum w (P/P_ref)^n",
-                    "comment": "standard-wheel passes per day (weights: counts per day)"}),
-                "amplification": (("wheel_path", "x"), self.amplification, {
-                    "units": "1", "long_name": "aggregate over its static value"}),
-                "static_aggregate": (("wheel_path",), self.static_aggregate, {"units": "1"}),
-                "type_dynamic_load": (("type", "wheel_path", "x"), self.type_dynamic_load_N,
-                                      {"units": "N",
-                                       "long_name": "mean dynamic load per vehicle type"}),
+                "mean_load": (path_x, self.mean_load_N, netcdf_attrs("mean_load")),
+                "p95_load": (path_x, self.p95_load_N, netcdf_attrs("p95_load")),
+                "aggregate": (path_x, self.aggregate, netcdf_attrs("aggregate")),
+                "amplification": (path_x, self.amplification, netcdf_attrs("amplification")),
+                "static_aggregate": (("wheel_path",), self.static_aggregate,
+                                     netcdf_attrs("static_aggregate")),
+                "type_dynamic_load": (("type", *path_x), self.type_dynamic_load_N,
+                                      netcdf_attrs("type_dynamic_load")),
             },
             coords={
-                "x": ("x", self.x_m, {"units": "m", "long_name": "road position"}),
+                "x": ("x", self.x_m, netcdf_attrs("x")),
                 "wheel_path": ("wheel_path", np.array(self.wheel_paths, dtype=int),
-                               {"units": "1"}),
-                "type": list(self.types),
+                               netcdf_attrs("wheel_path")),
+                "type": ("type", list(self.types), {"long_name": "vehicle type"}),
             },
             attrs={
                 "source": self.source, "boundary": self.boundary, "exponent": self.exponent,
@@ -1085,15 +1089,18 @@ class FleetMap:
         p95_load_N, aggregate, amplification``."""
         import pandas as pd
 
+        from pitchroll.names import QUANTITIES
+
         n_p, n_x = self.mean_load_N.shape
-        return pd.DataFrame({
-            "x_m": np.tile(self.x_m, n_p),
+        columns = {
+            "x": np.tile(self.x_m, n_p),
             "wheel_path": np.repeat(np.array(self.wheel_paths, dtype=int), n_x),
-            "mean_load_N": self.mean_load_N.ravel(),
-            "p95_load_N": self.p95_load_N.ravel(),
+            "mean_load": self.mean_load_N.ravel(),
+            "p95_load": self.p95_load_N.ravel(),
             "aggregate": self.aggregate.ravel(),
             "amplification": self.amplification.ravel(),
-        })
+        }  # the glossary's CSV names: x_m, wheel_path, mean_load_N ...
+        return pd.DataFrame({QUANTITIES[k].column: v for k, v in columns.items()})
 
 
 def weighted_quantile(values: FArray, weights: FArray, q: float) -> FArray:
@@ -1397,8 +1404,12 @@ def summary(fmap: FleetMap, run: FleetRun | None = None) -> dict[str, Any]:
         "repeatability": repeatability(fmap),
         "hotspots": len(fmap.hotspots),
         "worst_stretches": list(fmap.hotspots[:10]),
+        # the glossary's units (docs/nomenclature.md); the aggregate counts standard-wheel
+        # passes (per day when the fleet gives counts per day)
         "units": {"reference_wheel_load_N": "N", "x_range_m": "m", "peak_at_m": "m",
-                  "aggregate": "standard-wheel passes (per day for counts)"},
+                  "dx_m": "m", "footprint_m": "m", **{k: QUANTITIES[k].unit for k in (
+                      "aggregate", "amplification", "worst_5pct_damage_share",
+                      "peak_amplification", "mean_amplification", "repeatability")}},
     }
     if run is not None:
         out["fleet"] = run.fleet.to_dict()

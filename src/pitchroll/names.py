@@ -57,6 +57,34 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _Q("load", "N", "load", "total tire load, static + dynamic"),
     _Q("distance", "m", "distance", "station of contact 1"),
     _Q("iri", "m/km", "IRI", "International Roughness Index (ASTM E1926)"),
+    # fleets on a road (pitchroll.fleet, docs/fleets.md)
+    _Q("x", "m", "road position", "road position x"),
+    _Q("wheel_path", "-", "wheel path", "wheel path: 1 the profile's first track, 2 the second"),
+    _Q("mean_load", "N", "mean load", "weighted mean total tire load of all passages at x"),
+    _Q("p95_load", "N", "p95 load", "weighted 95th percentile of the total tire load at x"),
+    _Q("aggregate", "-", "aggregate", "aggregate force sum w (P/P_ref)^n "
+       "(standard-wheel passes, per day for counts)"),
+    _Q("static_aggregate", "-", "static aggregate", "the aggregate force with static loads"),
+    _Q("amplification", "-", "amplification", "aggregate force over its value with static loads"),
+    _Q("type_dynamic_load", "N", "mean dynamic load", "weighted mean dynamic load of a vehicle "
+       "type's wheels at x"),
+    _Q("reference_wheel_load", "N", "P_ref", "wheel load of the standard axle (80.07 kN ESAL "
+       "axle on two wheel paths)"),
+    _Q("worst_5pct_damage_share", "-", "worst 5 % share", "share of the damage carried by the "
+       "worst 5 % of the road"),
+    _Q("peak_amplification", "-", "peak amplification", "largest amplification"),
+    _Q("peak_at", "m", "at", "road position of the largest amplification"),
+    _Q("mean_amplification", "-", "mean amplification", "the road's aggregate over its static "
+       "value"),
+    _Q("repeatability", "-", "repeatability", "mean correlation coefficient between the vehicle "
+       "types' dynamic load patterns (spatial repeatability)"),
+    _Q("damage_share", "-", "damage share", "share of the wheel path's aggregate in a stretch"),
+    # weigh-in-motion (pitchroll.wim)
+    _Q("axle_ratio", "-", "axle load ratio", "instantaneous axle load at the scale over static"),
+    _Q("gvw_error", "-", "GVW error", "gross-weight error at the scale, fraction of the static "
+       "weight"),
+    _Q("group_error", "-", "group error", "axle-group (tandem, tridem) weight error, fraction "
+       "of the static group weight"),
 )}
 
 
@@ -96,4 +124,11 @@ def contact_column(key: str, label: str) -> str:
     return column_name(f"{key}_{label.replace(' ', '_')}", q.unit)
 
 
-__all__ = ["QUANTITIES", "Quantity", "column_name", "contact_column", "header"]
+def netcdf_attrs(key: str) -> dict[str, str]:
+    """A NetCDF variable's or coordinate's attributes: the glossary's ``units`` and
+    ``long_name`` of `key` (``-`` for dimensionless quantities, as every output writes it)."""
+    q = QUANTITIES[key]
+    return {"units": q.unit, "long_name": q.long_name}
+
+
+__all__ = ["QUANTITIES", "Quantity", "column_name", "contact_column", "header", "netcdf_attrs"]

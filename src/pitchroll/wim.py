@@ -47,6 +47,7 @@ from numpy.typing import NDArray
 
 from pitchroll.errors import OptionError
 from pitchroll.fleet import FleetRun, WheelLoads, common_range, weighted_quantile
+from pitchroll.names import QUANTITIES
 
 FArray = NDArray[np.float64]
 
@@ -151,16 +152,17 @@ class WimAssessment:
                 "gvw_error_std": self.stretch_gvw_std.tolist(),
                 "axle_ratio_std": self.stretch_axle_std.tolist(),
             },
-            "units": {"at_m": "m", "best_at_m": "m", "axle_ratio": "-",
-                      "gvw_error": "- (fraction of the static weight)",
-                      "group_error": "- (fraction of the static group weight)"},
+            # the glossary's units (docs/nomenclature.md): errors are fractions of the
+            # static (group) weight, ratios of the static axle load
+            "units": {"at_m": "m", "best_at_m": "m", **{
+                k: QUANTITIES[k].unit for k in ("axle_ratio", "gvw_error", "group_error")}},
         }
 
     def table(self) -> str:
         """A readable summary (errors in %)."""
         lines = [f"WIM site at {self.at_m:.2f} m on {self.source}", f"note: {WIM_NOTE}", "",
-                 f"{'type':<28} {'quantity':<20} {'mean %':>8} {'std %':>8} "
-                 f"{'95 % interval %':>18}"]
+                 f"{'type':<28} {'error of':<20} {'mean [%]':>8} {'std [%]':>8} "
+                 f"{'95 % interval [%]':>18}"]
         for name, block in self.per_type.items():
             for key in ("axle_ratio", "gvw_error", *sorted(block.get("group_error", {}))):
                 s = block["group_error"][key] if key not in ("axle_ratio", "gvw_error") \

@@ -121,3 +121,21 @@ def test_json_never_holds_nan() -> None:
     code, out, err = run("analyze", PROFILE, "--model", "quarter", "--speed", "0.5", "--json")
     assert code == 0, err
     json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
+
+
+def test_a_whole_vehicle_with_left_right_pairs_serializes_quietly(tmp_path: Path) -> None:
+    """[left, right] pairs come back as lists, with no serializer warnings (pytest raises
+    them as errors here)."""
+    from pitchroll.assembly import load_whole_vehicle
+
+    path = tmp_path / "pair.toml"
+    path.write_text(
+        '[vehicle]\nname = "pair"\nwheel_paths = 2\ntrack_width = 1.8\n'
+        '[[vehicle.body]]\nname = "b"\nmass = 6810.0\npitch_inertia = 1000.0\n'
+        'roll_inertia = 1000.0\nx = 0.0\n'
+        '[[vehicle.axle]]\nbody = "b"\nx = 0.0\nunsprung_mass = [681.0, 700.0]\n'
+        'suspension_stiffness = 9.9e5\nsuspension_damping = 1.2e4\ntire_stiffness = 7e6\n'
+        'tire_damping = 1000.0\n')
+    data = load_whole_vehicle(path).to_dict()
+    assert data["axle"][0]["unsprung_mass"] == [681.0, 700.0]
+    assert data["axle"][0]["tire_stiffness"] == 7e6

@@ -51,7 +51,7 @@ from typing import Annotated, Any
 
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import BaseModel, ConfigDict, PlainValidator, ValidationError
+from pydantic import BaseModel, ConfigDict, PlainSerializer, PlainValidator, ValidationError
 
 from pitchroll.errors import VehicleError
 from pitchroll.tire import DEFAULT_FOOTPRINT_M, MAX_FOOTPRINT_M
@@ -117,9 +117,20 @@ Positive = Annotated[float, PlainValidator(_number(0.0, True))]
 NonNegative = Annotated[float, PlainValidator(_number(0.0, False))]
 Distance = Annotated[float, PlainValidator(_number(0.0, False, 1e4))]
 Sided = float | tuple[float, float]
-PositiveSided = Annotated[Sided, PlainValidator(_sided(0.0, True))]
-NonNegativeSided = Annotated[Sided, PlainValidator(_sided(0.0, False))]
-FootprintSided = Annotated[Sided, PlainValidator(_sided(0.0, False, MAX_FOOTPRINT_M))]
+
+
+def _plain_sided(value: Any) -> Any:
+    """A whole-axle number as a float, a [left, right] pair as a list (the TOML's form)."""
+    if isinstance(value, (list, tuple)):
+        return [float(v) for v in value]
+    return float(value)
+
+
+_SIDED_OUT = PlainSerializer(_plain_sided, return_type=Any)
+PositiveSided = Annotated[Sided, PlainValidator(_sided(0.0, True)), _SIDED_OUT]
+NonNegativeSided = Annotated[Sided, PlainValidator(_sided(0.0, False)), _SIDED_OUT]
+FootprintSided = Annotated[Sided, PlainValidator(_sided(0.0, False, MAX_FOOTPRINT_M)),
+                           _SIDED_OUT]
 Name = Annotated[str, PlainValidator(_name)]
 
 

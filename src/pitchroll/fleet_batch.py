@@ -70,7 +70,10 @@ FLEET_UNITS = {
 #: scheduler's cost per task.
 DEFAULT_SECTIONS_PER_TASK = 1
 #: Below this many sections to do, the batch runs in this process (the fleet's cases then
-#: share the cores as threads): the embedded cluster's 2-3 s start is worth it only beyond.
+#: share the cores as threads). Measured (benchmarks/bench_fleet_batch.py, docs/batch.md):
+#: for 1 km sections and a 15-case fleet the 2-worker cluster, after its ~1.6 s start, is
+#: even near 32 sections and 1.8x faster at 64; heavier sections cross over sooner, and below
+#: the cross-over the cluster loses at most its start-up, so the threshold is low.
 IN_PROCESS_MAX_SECTIONS = 4
 #: The table files a fleet batch consolidates.
 OUTPUT_FILES = ("fleet.csv", "worst_stretches.csv", "errors.csv")

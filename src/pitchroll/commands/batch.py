@@ -41,7 +41,7 @@ from pitchroll.commands._common import (
 )
 @click.option(
     "--files-per-task", type=click.IntRange(min=1), default=None,
-    help="Profiles per Dask task [default: 25].",
+    help="Profiles per Dask task [default: 25; 1 with --fleet].",
 )
 @click.option("--retry-errors", is_flag=True, help="Analyse again files that failed before.")
 @click.option(

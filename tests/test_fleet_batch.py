@@ -69,13 +69,17 @@ def sections(network: Path) -> list[Path]:
 
 @pytest.fixture(scope="module")
 def alone(network: Path, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    """`pitchroll fleet` on each section alone: its output folder, by resolved path."""
+    """`pitchroll fleet` on each section alone: its output folder, by resolved path (and the
+    warning lines it printed, in ``warnings.txt`` there)."""
     out: dict[str, Path] = {}
     for path in sections(network):
         folder = tmp_path_factory.mktemp("alone") / path.stem
-        result = CliRunner().invoke(main, ["fleet", str(path), "--fleet",
+        result = CliRunner().invoke(main, ["fleet", str(path.resolve()), "--fleet",
                                            str(network / "fleet.toml"), "--out", str(folder)])
         assert result.exit_code == 0, result.output
+        said = [ln.removeprefix("pitchroll: warning: ") for ln in result.stderr.splitlines()
+                if ln.startswith("pitchroll: warning: ")]
+        (folder / "warnings.txt").write_text("; ".join(said))
         out[str(path.resolve())] = folder
     return out
 
@@ -96,6 +100,7 @@ def test_each_section_equals_pitchroll_fleet_on_it_alone(
     table = pd.read_csv(in_process / "fleet.csv", keep_default_na=False)
     assert list(table.columns) == [*fleet_batch.FLEET_COLUMNS, "warnings"]
     assert sorted(table["profile"]) == sorted(alone)
+    assert (table["warnings"] != "").any()  # these rough sections lift off: said per section
     for _, row in table.iterrows():
         folder = alone[row["profile"]]
         info = json.loads((folder / "summary.json").read_text())
@@ -105,6 +110,8 @@ def test_each_section_equals_pitchroll_fleet_on_it_alone(
         assert row["repeatability"] == pytest.approx(
             info["repeatability"]["mean_correlation"], rel=1e-9)
         assert [row["x_start_m"], row["x_end_m"]] == pytest.approx(info["x_range_m"])
+        # the same warnings as the command printed (lift-off of the linear answers ...)
+        assert row["warnings"] == (folder / "warnings.txt").read_text()
         # independent of the summary's code: from the map's columns
         fmap = pd.read_csv(folder / "map.csv")
         share = 0.0

@@ -92,6 +92,8 @@ def in_process(network: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
     assert result.exit_code == 0, result.output
     assert f"{N_SECTIONS} sections with fleet summaries, 1 with errors" in result.output
     assert "mapped in this process" in result.output
+    top = pd.read_csv(out / "worst_stretches.csv").iloc[0]
+    assert f"worst stretch: {top['profile']} {top['start_m']:.2f}-" in result.output
     return out
 
 

@@ -89,6 +89,9 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
             "worst_stretches.csv ranked",
             err=True,
         )
+        worst = _worst(summary.outdir)
+        if worst:
+            click.echo(worst, err=True)
     if warned:
         emit(f"{summary.outdir}: {warned} of {summary.n_results} sections have warnings "
              "(the warnings column of fleet.csv)")
@@ -102,3 +105,19 @@ def _sections_with_warnings(outdir: Any) -> int:
         return 0
     rows = pd.read_csv(table, keep_default_na=False)
     return int((rows["warnings"].astype(str) != "").sum()) if "warnings" in rows else 0
+
+
+def _worst(outdir: Any) -> str:
+    """One line on the network's worst stretch (rank 1 of worst_stretches.csv), or ""."""
+    import pandas as pd
+
+    table = outdir / "worst_stretches.csv"
+    if not table.is_file():
+        return ""
+    top = pd.read_csv(table, nrows=1)
+    if top.empty:
+        return ""
+    h = top.iloc[0]
+    return (f"worst stretch: {h['profile']} {h['start_m']:.2f}-{h['end_m']:.2f} m, wheel path "
+            f"{int(h['wheel_path'])}, peak amplification {h['peak_amplification']:.3g} at "
+            f"{h['peak_m']:.2f} m ({h['top_contributor']} contributes most)")

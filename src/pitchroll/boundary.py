@@ -216,6 +216,40 @@ def setup(
                      spacing_m=spacing_m)
 
 
+def setup_time_domain(
+    profile: RoadProfile,
+    vehicle: Vehicle,
+    model: str,
+    speed_m_s: float,
+    *,
+    solver: str,
+    spacing_m: float | None = None,
+    boundary: str = DEFAULT_BOUNDARY,
+    lead_in_m: float | None = None,
+) -> Setup:
+    """:func:`setup` for the solvers that integrate the equations of motion in time.
+
+    Parameters
+    ----------
+    solver : str
+        The solver's name for the message ("time-domain", "nonlinear").
+
+    Raises
+    ------
+    OptionError
+        Also for beta = 0 with a two-contact model: the rotational mass matrix is
+        singular (the spectral solver handles that limit exactly).
+    """
+    st = setup(profile, vehicle, model, speed_m_s, spacing_m=spacing_m, boundary=boundary,
+               lead_in_m=lead_in_m)
+    if model != "quarter" and vehicle.beta <= 0:
+        raise OptionError(
+            f"the {solver} solver needs beta > 0 (beta = 0 makes the mass matrix "
+            "singular); use the spectral solver for beta = 0"
+        )
+    return st
+
+
 def condition(
     profile: RoadProfile,
     tracks: NDArray[np.float64],

@@ -844,15 +844,10 @@ def simulate(
     Result
         ``solver="nonlinear"``, with ``lift_off_fraction`` per contact.
     """
-    st = bnd.setup(
-        profile, vehicle, model, speed_m_s, spacing_m=spacing_m, boundary=boundary,
-        lead_in_m=lead_in_m,
+    st = bnd.setup_time_domain(
+        profile, vehicle, model, speed_m_s, solver="nonlinear", spacing_m=spacing_m,
+        boundary=boundary, lead_in_m=lead_in_m,
     )
-    if model != "quarter" and vehicle.beta <= 0:
-        raise OptionError(
-            "the nonlinear solver needs beta > 0 (beta = 0 makes the mass matrix "
-            "singular); use the spectral solver for beta = 0"
-        )
     system = vehicle_system(vehicle, model)
     nc = system.n_contacts
     foot = _footprints(vehicle, nc, footprint_m)

@@ -26,7 +26,6 @@ from scipy.interpolate import CubicSpline
 from scipy.signal import lfilter
 
 from pitchroll import boundary as bnd
-from pitchroll.errors import OptionError
 from pitchroll.model import matrices, state_space
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
@@ -114,15 +113,10 @@ def simulate(
         the spectral solver handles that limit exactly.
     """
     vehicle = with_footprint(vehicle, footprint_m)
-    st = bnd.setup(
-        profile, vehicle, model, speed_m_s, spacing_m=spacing_m, boundary=boundary,
-        lead_in_m=lead_in_m,
+    st = bnd.setup_time_domain(
+        profile, vehicle, model, speed_m_s, solver="time-domain", spacing_m=spacing_m,
+        boundary=boundary, lead_in_m=lead_in_m,
     )
-    if model != "quarter" and vehicle.beta <= 0:
-        raise OptionError(
-            "the time-domain solver needs beta > 0 (beta = 0 makes the mass matrix "
-            "singular); use the spectral solver for beta = 0"
-        )
     ss = _quarter_vehicle(vehicle) if model == "quarter" else state_space(vehicle)
     n = st.n_samples
     dx = st.dx_m

@@ -139,3 +139,11 @@ def test_a_whole_vehicle_with_left_right_pairs_serializes_quietly(tmp_path: Path
     data = load_whole_vehicle(path).to_dict()
     assert data["axle"][0]["unsprung_mass"] == [681.0, 700.0]
     assert data["axle"][0]["tire_stiffness"] == 7e6
+
+
+def test_roughness_json_has_the_glossarys_bare_keys() -> None:
+    code, out, err = run("roughness", PROFILE, "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["iri"] == data["iri_m_per_km"] and data["units"]["iri"] == "m/km"
+    assert data["gd_n0"] == data["gd_n0_m3"] and data["units"]["gd_n0"] == "m^3"

@@ -76,6 +76,14 @@ def command(profile: str, as_json: bool, plot_path: str | None, units: str | Non
                         "waviness": None, "fit_band_cycles_per_m": None})  # fmt: skip
     summary["iso8608_note"] = iso_note
     summary["welch_segment_m"] = spectrum.segment_m
+    # the glossary's bare keys (docs/nomenclature.md) with their units; the unit-suffixed keys
+    # above stay for the scripts written before the glossary
+    summary["iri"] = summary["iri_m_per_km"]
+    summary["mri"] = summary["mri_m_per_km"]
+    summary["gd_n0"] = summary.get("gd_n0_m3")
+    summary["units"] = {"iri": "m/km", "mri": "m/km", "gd_n0": "m^3", "waviness": "-",
+                        "psr": "-", "length_m": "m", "welch_segment_m": "m",
+                        "fit_band_cycles_per_m": "cycles/m"}
     summary["coherence"] = None
     flat = fit is not None and "flat" in fit.quality
     if road.n_tracks == 2:

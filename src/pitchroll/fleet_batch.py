@@ -28,7 +28,7 @@ units as suffixes, none for dimensionless quantities):
 ``hotspots``                   stretches in the top 1 % of the amplification [-]
 ``repeatability``              mean correlation between the types' load patterns [-] (empty
                                with one type)
-``warnings``                   the section's one-line warnings (lift-off ...), ``; ``-joined
+``warnings``                   the section's one-line warnings (lift-off ...), joined by ``"; "``
 =============================  =============================================================
 
 ``worst_stretches.csv``: the hot spots of every section in one table ranked by peak

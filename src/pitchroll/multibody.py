@@ -734,10 +734,9 @@ def simulate(
     """The same forces by time-domain simulation of the assembled equations (module
     docstring); same arguments as :func:`analyze`. Body outputs are not computed."""
     from scipy.interpolate import CubicSpline
-    from scipy.signal import lfilter
 
     from pitchroll.bandwidth import wheel_hop_hz
-    from pitchroll.timedomain import _cubic_hold
+    from pitchroll.timedomain import cubic_hold_response
     from pitchroll.tire import filter_tracks
 
     v = as_assembled(vehicle)
@@ -746,7 +745,6 @@ def simulate(
     ss = state_space(v)
     n = st.n_samples
     dx = st.dx_m
-    h = dx / speed_m_s
     periodic = st.periodic
     x_max = float(v.wheel_x_m.max())
     n_before = int(math.ceil(x_max / dx)) + 8
@@ -781,29 +779,8 @@ def simulate(
             shifted = grid - v.wheel_x_m[w]
             vals = np.where(shifted < grid[0], 0.0, base(np.maximum(shifted, grid[0])))
             splines.append(CubicSpline(grid, vals))
-    u = np.vstack([s(x) for s in splines])  # the wheels' inputs at the samples
-    du = np.vstack([s(x, 1) for s in splines]) * speed_m_s
-    ddu = np.vstack([s(x, 2) for s in splines]) * speed_m_s**2
-    first_piece = 0 if periodic else n_before
-    pieces = [s.c[:, first_piece : first_piece + n] for s in splines]
-    A, B = ss["A"], ss["B"]
-    phi, gains = _cubic_hold(A, B, h)
-    lam, V = np.linalg.eig(phi)
-    Vinv = np.linalg.inv(V)
-    drive = np.zeros((A.shape[0], n))
-    for j in range(4):
-        a_j = np.vstack([p[3 - j] for p in pieces]) * speed_m_s**j
-        drive[:, : a_j.shape[1]] += gains[j] @ a_j
-    modal = Vinv @ drive
-    xi = np.empty((lam.size, n), dtype=complex)
-    for k in range(lam.size):
-        run = lfilter([1.0], [1.0, -lam[k]], np.concatenate([[0.0], modal[k]]))
-        if periodic:
-            run = run + run[n] / (1.0 - lam[k] ** n) * lam[k] ** np.arange(n + 1)
-        xi[k] = run[:n]
-    states = (V @ xi).real
-    force = ss["Cf"] @ states + ss["Df"] @ u + ss["Ef"] @ du
-    rate = ss["Cf"] @ (A @ states + B @ u) + ss["Df"] @ du + ss["Ef"] @ ddu
+    force, rate = cubic_hold_response(ss, splines, n, dx, speed_m_s, periodic,
+                                      0 if periodic else n_before)
     start = st.first_sample
     f_hist, r_hist = force[:, start:], rate[:, start:]
     static = v.static_load_N

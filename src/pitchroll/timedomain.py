@@ -86,6 +86,71 @@ def _cubic_hold(
     return e[:n, :n], [factorial(j) * e[:n, n + j * m : n + (j + 1) * m] for j in range(4)]
 
 
+def cubic_hold_response(
+    ss: dict[str, NDArray[np.float64]],
+    splines: list[CubicSpline],
+    n: int,
+    dx_m: float,
+    speed_m_s: float,
+    periodic: bool,
+    first_piece: int,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Forces [N] and their rates [N/s] at the `n` samples ``dx_m * arange(n)`` of the
+    state space ``ss`` (keys A, B, Cf, Df, Ef) driven by one cubic spline per input.
+
+    The splines' pieces from ``first_piece`` on drive the exact cubic-hold recursion
+    (:func:`_cubic_hold`), solved mode by mode from rest or, for ``periodic``, in its
+    periodic steady state; their derivatives give z' and z'' for the outputs.
+
+    Parameters
+    ----------
+    ss : dict of ndarray
+        ``x' = A x + B z``, ``F = Cf x + Df z + Ef z'``.
+    splines : list of CubicSpline
+        Each input's elevation [m] against distance [m].
+    n : int
+        Number of samples.
+    dx_m : float
+        Sample spacing [m].
+    speed_m_s : float
+        Speed [m/s].
+    periodic : bool
+        Periodic steady state (else start from rest).
+    first_piece : int
+        Index of the spline piece that starts at distance 0.
+    """
+    x = dx_m * np.arange(n)
+    u = np.vstack([s(x) for s in splines])
+    du = np.vstack([s(x, 1) for s in splines]) * speed_m_s  # z' [m/s]
+    ddu = np.vstack([s(x, 2) for s in splines]) * speed_m_s**2  # z'' [m/s^2]
+    pieces = [s.c[:, first_piece : first_piece + n] for s in splines]  # (4, n or n-1)
+
+    A, B = ss["A"], ss["B"]
+    phi, gains = _cubic_hold(A, B, dx_m / speed_m_s)
+    lam, V = np.linalg.eig(phi)
+    Vinv = np.linalg.inv(V)
+    drive = np.zeros((A.shape[0], n))
+    for j in range(4):
+        # coefficient of s^j in time: c[3 - j] (power of x) times v^j
+        a_j = np.vstack([p[3 - j] for p in pieces]) * speed_m_s**j
+        drive[:, : a_j.shape[1]] += gains[j] @ a_j  # x[n+1] - Phi x[n]
+    modal_drive = Vinv @ drive
+    n_states = lam.size
+    xi = np.empty((n_states, n), dtype=complex)
+    for k in range(n_states):
+        seq = np.concatenate([[0.0], modal_drive[k]])  # xi[0] = 0, xi[n] = lam xi[n-1] + d[n-1]
+        run = lfilter([1.0], [1.0, -lam[k]], seq)
+        if periodic:
+            x0 = run[n] / (1.0 - lam[k] ** n)  # periodic steady state of this mode
+            run = run + x0 * lam[k] ** np.arange(n + 1)
+        xi[k] = run[:n]
+    states = (V @ xi).real
+    force = ss["Cf"] @ states + ss["Df"] @ u + ss["Ef"] @ du
+    dstates = A @ states + B @ u
+    rate = ss["Cf"] @ dstates + ss["Df"] @ du + ss["Ef"] @ ddu
+    return force, rate
+
+
 def simulate(
     profile: RoadProfile,
     vehicle: Vehicle,
@@ -120,7 +185,6 @@ def simulate(
     ss = _quarter_vehicle(vehicle) if model == "quarter" else state_space(vehicle)
     n = st.n_samples
     dx = st.dx_m
-    h = dx / speed_m_s
     periodic = st.periodic
     footprints = vehicle.tire_footprint
     tracks = st.tracks
@@ -161,36 +225,8 @@ def simulate(
     # one cubic spline per contact's input: its pieces drive the exact cubic-hold recursion,
     # its derivatives give z' and z'' for the outputs
     splines = [spline(row) for row in inputs]
-    x = dx * np.arange(n)
-    u = np.vstack([s(x) for s in splines])
-    du = np.vstack([s(x, 1) for s in splines]) * speed_m_s  # z' [m/s]
-    ddu = np.vstack([s(x, 2) for s in splines]) * speed_m_s**2  # z'' [m/s^2]
-    first_piece = 0 if periodic else n_before
-    pieces = [s.c[:, first_piece : first_piece + n] for s in splines]  # (4, n or n-1)
-
-    A, B = ss["A"], ss["B"]
-    phi, gains = _cubic_hold(A, B, h)
-    lam, V = np.linalg.eig(phi)
-    Vinv = np.linalg.inv(V)
-    drive = np.zeros((A.shape[0], n))
-    for j in range(4):
-        # coefficient of s^j in time: c[3 - j] (power of x) times v^j
-        a_j = np.vstack([p[3 - j] for p in pieces]) * speed_m_s**j
-        drive[:, : a_j.shape[1]] += gains[j] @ a_j  # x[n+1] - Phi x[n]
-    modal_drive = Vinv @ drive
-    n_states = lam.size
-    xi = np.empty((n_states, n), dtype=complex)
-    for k in range(n_states):
-        seq = np.concatenate([[0.0], modal_drive[k]])  # xi[0] = 0, xi[n] = lam xi[n-1] + d[n-1]
-        run = lfilter([1.0], [1.0, -lam[k]], seq)
-        if periodic:
-            x0 = run[n] / (1.0 - lam[k] ** n)  # periodic steady state of this mode
-            run = run + x0 * lam[k] ** np.arange(n + 1)
-        xi[k] = run[:n]
-    states = (V @ xi).real
-    force = ss["Cf"] @ states + ss["Df"] @ u + ss["Ef"] @ du
-    dstates = A @ states + B @ u
-    rate = ss["Cf"] @ dstates + ss["Df"] @ du + ss["Ef"] @ ddu
+    force, rate = cubic_hold_response(ss, splines, n, dx, speed_m_s, periodic,
+                                      0 if periodic else n_before)
     start = st.first_sample
     f_hist, r_hist = force[:, start:], rate[:, start:]
     return make_result(

@@ -522,7 +522,6 @@ def _result(
     histories: bool,
     points: Sequence[tuple[str, float, float]] | None,
 ) -> Result:
-    from pitchroll.bandwidth import wheel_hop_hz
 
     first = st.first_sample
     if road.setup.periodic and not histories:
@@ -550,16 +549,61 @@ def _result(
         lift = lift_off_fraction(static, check)
     extras = ({} if points is None
               else body_outputs(road, v, speed_m_s, first, q, stroke, omega, points))
-    hop = wheel_hop_hz(v.M, v.K)
-    warnings: list[str] = []
+    return _vehicle_result("spectral", profile, st, v, speed_m_s, feet, f_std, r_std, f_hist,
+                          r_hist, histories, lift, extras)
+
+
+def _vehicle_result(
+    solver: str,
+    profile: RoadProfile,
+    st: bnd.Setup,
+    v: AssembledVehicle,
+    speed_m_s: float,
+    feet: Array,
+    f_std: Array,
+    r_std: Array,
+    f_hist: Array | None,
+    r_hist: Array | None,
+    histories: bool,
+    lift: Array,
+    extras: dict[str, Any] | None = None,
+) -> Result:
+    """The :class:`Result` of a whole vehicle's solve (shared by the spectral and the
+    time-domain solver), its band-limit and lift-off warnings emitted and recorded.
+
+    Parameters
+    ----------
+    solver : str
+    profile : RoadProfile
+        The profile as given (its conditioning history).
+    st : Setup
+    v : AssembledVehicle
+    speed_m_s : float
+        Speed [m/s].
+    feet : ndarray
+        Each wheel's footprint [m].
+    f_std, r_std : ndarray
+        Per wheel: std of the dynamic force [N] and of its rate [N/s].
+    f_hist, r_hist : ndarray or None
+        Force [N] and rate [N/s] histories over the window, (n_wheels, n_window).
+    histories : bool
+        Keep the histories.
+    lift : ndarray
+        Per wheel, the share of the window with total force <= 0.
+    extras : dict, optional
+        Body outputs.
+    """
+    from pitchroll.bandwidth import wheel_hop_hz
+
+    first = st.first_sample
     result = Result(
-        solver="spectral",
+        solver=solver,
         model="vehicle",
         boundary=st.boundary,
         speed_m_s=float(speed_m_s),
         spacing_m=None,
         vehicle=v,
-        static_load_N=np.asarray(static, dtype=float),
+        static_load_N=np.asarray(v.static_load_N, dtype=float),
         force_std_N=np.asarray(f_std, dtype=float),
         rate_std_N_per_s=np.asarray(r_std, dtype=float),
         window_m=(st.x0_m + st.dx_m * first, st.x0_m + st.dx_m * (st.n_samples - 1)),
@@ -575,27 +619,29 @@ def _result(
         contact_track=v.wheel_track,
         footprint_m=tuple(float(f) for f in feet),
         dx_m=float(st.dx_m),
-        wheel_hop_hz=float(hop),
+        wheel_hop_hz=float(wheel_hop_hz(v.M, v.K)),
         lift_off_fraction=np.asarray(lift, dtype=float),
-        extras=extras,
+        extras={} if extras is None else extras,
     )
-    warnings.extend(_warnings(result))
-    if warnings:
+    lines = _warnings(result, stacklevel=5)
+    if lines:
         from dataclasses import replace
 
-        result = replace(result, warnings=tuple(warnings))
+        result = replace(result, warnings=tuple(lines))
     return result
 
 
-def _warnings(result: Result) -> list[str]:
-    """Band-limited profile and wheel lift-off: one line each, emitted and recorded."""
+def _warnings(result: Result, stacklevel: int = 4) -> list[str]:
+    """Band-limited profile and wheel lift-off: one line each, emitted and recorded
+    (`stacklevel` as :func:`pitchroll.warn.emit`'s, counted from this function's caller's
+    caller)."""
     from pitchroll import bandwidth, warn
 
     lines: list[str] = []
     if result.band_limited:
         lines.append(warn.emit(bandwidth.message(result.source, result.dx_m, result.speed_m_s,
                                                  result.bandwidth_hz, result.wheel_hop_hz),
-                               stacklevel=4))
+                               stacklevel=stacklevel))
     lift = result.lift_off_fraction
     if lift is not None and np.any(lift > 0):
         worst = int(np.argmax(lift))
@@ -603,7 +649,7 @@ def _warnings(result: Result) -> list[str]:
         lines.append(warn.emit(
             f"{result.source}: {n} wheel(s) leave the road in the linear answer (total tire "
             f"force <= 0; worst {result.labels[worst]}, {100 * lift[worst]:.3g} % of the "
-            "window): DLC and std(dF/dt) there are not physical", stacklevel=4))
+            "window): DLC and std(dF/dt) there are not physical", stacklevel=stacklevel))
     return lines
 
 
@@ -735,7 +781,6 @@ def simulate(
     docstring); same arguments as :func:`analyze`. Body outputs are not computed."""
     from scipy.interpolate import CubicSpline
 
-    from pitchroll.bandwidth import wheel_hop_hz
     from pitchroll.timedomain import cubic_hold_response
     from pitchroll.tire import filter_tracks
 
@@ -783,39 +828,9 @@ def simulate(
                                       0 if periodic else n_before)
     start = st.first_sample
     f_hist, r_hist = force[:, start:], rate[:, start:]
-    static = v.static_load_N
-    result = Result(
-        solver="time-domain",
-        model="vehicle",
-        boundary=st.boundary,
-        speed_m_s=float(speed_m_s),
-        spacing_m=None,
-        vehicle=v,
-        static_load_N=np.asarray(static, dtype=float),
-        force_std_N=f_hist.std(axis=1),
-        rate_std_N_per_s=r_hist.std(axis=1),
-        window_m=(st.x0_m + dx * start, st.x0_m + dx * (n - 1)),
-        distance_m=(np.asarray(st.x0_m + dx * np.arange(start, n), dtype=float)
-                    if histories else None),
-        force_N=f_hist if histories else None,
-        rate_N_per_s=r_hist if histories else None,
-        source=st.source,
-        conditioning=(*profile.history, *st.steps),
-        lead_in_m=st.lead_in_m,
-        contact_labels=v.wheel_labels,
-        contact_offset_m=tuple(float(x) for x in v.wheel_x_m),
-        contact_track=v.wheel_track,
-        footprint_m=tuple(float(f) for f in feet),
-        dx_m=float(dx),
-        wheel_hop_hz=float(wheel_hop_hz(v.M, v.K)),
-        lift_off_fraction=lift_off_fraction(static, f_hist),
-    )
-    lines = _warnings(result)
-    if lines:
-        from dataclasses import replace
-
-        result = replace(result, warnings=tuple(lines))
-    return result
+    return _vehicle_result("time-domain", profile, st, v, speed_m_s, feet, f_hist.std(axis=1),
+                          r_hist.std(axis=1), f_hist, r_hist, histories,
+                          lift_off_fraction(v.static_load_N, f_hist))
 
 
 def sweep_points(

@@ -1,11 +1,25 @@
-"""Shared set-up for the benchmarks: a reproducible 2^18-sample two-track road."""
+"""Shared set-up for the benchmarks: a reproducible 2^18-sample two-track road, and the
+best-of-repeats wall time."""
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 N_SAMPLES = 2**18
 DX_M = 0.05
+
+
+def best_of(func: Callable[[], Any], repeats: int = 3) -> float:
+    """The least wall time [s] of `repeats` calls of `func`."""
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - t0)
+    return min(times)
 
 
 def two_track_road(n: int = N_SAMPLES, dx: float = DX_M, seed: int = 2026):  # type: ignore[no-untyped-def]

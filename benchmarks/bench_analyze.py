@@ -8,25 +8,15 @@ closed and lead-in boundaries. Run: ``.venv/bin/python benchmarks/bench_analyze.
 from __future__ import annotations
 
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from _common import N_SAMPLES, two_track_road  # noqa: E402
+from _common import N_SAMPLES, best_of, two_track_road  # noqa: E402
 
 from pitchroll.spectral import analyze  # noqa: E402
 from pitchroll.timedomain import simulate  # noqa: E402
 from pitchroll.vehicle import preset  # noqa: E402
-
-
-def best_of(func, repeats: int = 3) -> float:  # type: ignore[no-untyped-def]
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def main() -> None:

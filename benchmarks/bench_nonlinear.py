@@ -34,7 +34,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from _common import N_SAMPLES, two_track_road  # noqa: E402
+from _common import N_SAMPLES, best_of, two_track_road  # noqa: E402
 
 from pitchroll import boundary as bnd  # noqa: E402
 from pitchroll import nonlinear as nl  # noqa: E402
@@ -44,15 +44,6 @@ from pitchroll.vehicle import preset  # noqa: E402
 SPEED = 80 / 3.6
 PIECE = 2**11  # samples of the solve_ivp piece (102 m, 4.6 s of travel)
 RTOLS = (1e-3, 1e-4, 1e-5, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 1e-9, 1e-10)
-
-
-def best_of(func, repeats: int = 3) -> float:  # type: ignore[no-untyped-def]
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def compile_costs() -> tuple[float, float]:

@@ -30,22 +30,13 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from _common import N_SAMPLES, two_track_road, write_road  # noqa: E402
+from _common import N_SAMPLES, best_of, two_track_road, write_road  # noqa: E402
 
 from pitchroll import multibody, spectral  # noqa: E402
 from pitchroll.assembly import assemble, load_whole_vehicle  # noqa: E402
 from pitchroll.vehicle import preset  # noqa: E402
 
 SPEED = 80 / 3.6
-
-
-def best_of(func, repeats: int = 3) -> float:  # type: ignore[no-untyped-def]
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def generic(road, v):  # type: ignore[no-untyped-def]

@@ -78,7 +78,9 @@ def command(
 
     Rerunning into the same --out skips the profiles already done. For large runs
     read results.parquet. A whole vehicle (--model vehicle, or a whole-vehicle file or
-    preset) gives one row per wheel (axle 1 left, ...).
+    preset) gives one row per wheel (axle 1 left, ...). With --fleet FLEET.toml (no
+    --vehicle, --model, --speed) each section gets what `pitchroll fleet` computes, one row
+    of fleet.csv, and worst_stretches.csv ranks the hot spots of all sections.
     """
     from pitchroll import batch
     from pitchroll.commands.vehicle_analyze import wants_whole_vehicle

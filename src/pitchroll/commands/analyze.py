@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -20,6 +20,9 @@ from pitchroll.commands._common import (
     vehicle_options,
 )
 from pitchroll.numbers import NUMBER
+
+if TYPE_CHECKING:
+    from pitchroll.result import Result
 
 
 @click.command("analyze")
@@ -57,12 +60,44 @@ def command(
     speed = speed_m_s(speed_kmh)
     from pitchroll.commands import vehicle_analyze
 
-    if vehicle_analyze.wants_whole_vehicle(model, vehicle_spec):
-        vehicle_analyze.run(profile, vehicle_spec, speed, alpha=alpha, beta=beta,
-                            spacing=spacing, boundary=boundary, lead_in_m=lead_in_m,
-                            solver=solver, as_json=as_json, histories_path=histories_path,
-                            units=units)
+    whole = vehicle_analyze.wants_whole_vehicle(model, vehicle_spec)
+    if whole:
+        result = vehicle_analyze.run(profile, vehicle_spec, speed, alpha=alpha, beta=beta,
+                                     spacing=spacing, boundary=boundary, lead_in_m=lead_in_m,
+                                     solver=solver, histories_path=histories_path, units=units)
+    else:
+        result = _two_contact(profile, vehicle_spec, speed, alpha=alpha, beta=beta,
+                              model=model, spacing=spacing, boundary=boundary,
+                              lead_in_m=lead_in_m, solver=solver,
+                              histories_path=histories_path, units=units)
+    if histories_path is not None:
+        from pitchroll.export import write_histories_csv
+
+        write_histories_csv(result, histories_path)
+    if as_json:
+        emit_json(result.to_dict())
         return
+    click.echo(result.table())
+    if whole:
+        vehicle_analyze.echo_bodies(result)
+
+
+def _two_contact(
+    profile: str,
+    vehicle_spec: str,
+    speed: float,
+    *,
+    alpha: float | None,
+    beta: float | None,
+    model: str | None,
+    spacing: float | None,
+    boundary: str,
+    lead_in_m: float | None,
+    solver: str,
+    histories_path: str | None,
+    units: str | None,
+) -> Result:
+    """Analyze a two-contact vehicle (axle, bicycle, quarter) on `profile`."""
     if model is None:
         from pitchroll.errors import OptionError
 
@@ -91,11 +126,4 @@ def command(
         from pitchroll.timedomain import simulate
 
         result = simulate(road, vehicle, model, speed, **kwargs)
-    if histories_path is not None:
-        from pitchroll.export import write_histories_csv
-
-        write_histories_csv(result, histories_path)
-    if as_json:
-        emit_json(result.to_dict())
-    else:
-        click.echo(result.table())
+    return result

@@ -3,11 +3,14 @@ parse, call :mod:`pitchroll.multibody`, print. Called by :mod:`pitchroll.command
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
 from pitchroll.errors import OptionError, VehicleError
+
+if TYPE_CHECKING:
+    from pitchroll.result import Result
 
 
 def wants_whole_vehicle(model: str | None, vehicle_spec: str) -> bool:
@@ -45,11 +48,10 @@ def run(
     boundary: str,
     lead_in_m: float | None,
     solver: str,
-    as_json: bool,
     histories_path: str | None,
     units: str | None,
-) -> None:
-    """Analyze a whole vehicle on `profile` and print the table or the JSON object."""
+) -> Result:
+    """Analyze a whole vehicle on `profile` (its histories kept for `histories_path`)."""
     for option, value in (("--alpha", alpha), ("--beta", beta), ("--spacing", spacing)):
         if value is not None:
             raise OptionError(
@@ -58,7 +60,7 @@ def run(
             )
     from pitchroll import multibody
     from pitchroll.assembly import assemble, load_whole_vehicle
-    from pitchroll.commands._common import emit_json, read_profile_file
+    from pitchroll.commands._common import read_profile_file
     from pitchroll.export import check_outputs
 
     check_outputs([("--histories", histories_path)], inputs=[profile])
@@ -76,14 +78,11 @@ def run(
         result = simulate_vehicle(road, vehicle, speed_m_s, **kwargs)
     else:
         result = multibody.simulate(road, vehicle, speed_m_s, **kwargs)
-    if histories_path is not None:
-        from pitchroll.export import write_histories_csv
+    return result
 
-        write_histories_csv(result, histories_path)
-    if as_json:
-        emit_json(result.to_dict())
-        return
-    click.echo(result.table())
+
+def echo_bodies(result: Result) -> None:
+    """Print each body's rms motions (the spectral solver's body outputs)."""
     for body in result.extras.get("bodies", []):
         parts = [f"bounce {1e3 * body['bounce_rms_m']:.3g} mm"]
         if body["pitch_rms_rad"] is not None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import click
 
@@ -20,9 +20,6 @@ from pitchroll.commands._common import (
     vehicle_options,
 )
 from pitchroll.numbers import NUMBER
-
-if TYPE_CHECKING:
-    from pitchroll.result import Result
 
 
 @click.command("analyze")
@@ -66,10 +63,34 @@ def command(
                                      spacing=spacing, boundary=boundary, lead_in_m=lead_in_m,
                                      solver=solver, histories_path=histories_path, units=units)
     else:
-        result = _two_contact(profile, vehicle_spec, speed, alpha=alpha, beta=beta,
-                              model=model, spacing=spacing, boundary=boundary,
-                              lead_in_m=lead_in_m, solver=solver,
-                              histories_path=histories_path, units=units)
+        if model is None:
+            from pitchroll.errors import OptionError
+
+            raise OptionError("--model is required for a two-contact vehicle: axle (roll), "
+                              "bicycle (pitch) or quarter; vehicle for a whole vehicle")
+        refuse_inapplicable(model, beta=beta)
+        spacing_m = resolve_spacing(model, spacing)
+        from pitchroll.export import check_outputs
+
+        check_outputs([("--histories", histories_path)], inputs=[profile])
+        vehicle = load_vehicle_with_overrides(vehicle_spec, alpha, beta)
+        road = read_profile_file(profile, units)
+        kwargs: dict[str, Any] = dict(
+            spacing_m=spacing_m, boundary=boundary, lead_in_m=lead_in_m,
+            histories=histories_path is not None,
+        )
+        if solver == "spectral":
+            from pitchroll.spectral import analyze
+
+            result = analyze(road, vehicle, model, speed, **kwargs)
+        elif solver == "nonlinear":  # wheel lift-off: tires that cannot pull
+            from pitchroll.nonlinear import simulate as simulate_nonlinear
+
+            result = simulate_nonlinear(road, vehicle, model, speed, **kwargs)
+        else:
+            from pitchroll.timedomain import simulate
+
+            result = simulate(road, vehicle, model, speed, **kwargs)
     if histories_path is not None:
         from pitchroll.export import write_histories_csv
 
@@ -80,50 +101,3 @@ def command(
     click.echo(result.table())
     if whole:
         vehicle_analyze.echo_bodies(result)
-
-
-def _two_contact(
-    profile: str,
-    vehicle_spec: str,
-    speed: float,
-    *,
-    alpha: float | None,
-    beta: float | None,
-    model: str | None,
-    spacing: float | None,
-    boundary: str,
-    lead_in_m: float | None,
-    solver: str,
-    histories_path: str | None,
-    units: str | None,
-) -> Result:
-    """Analyze a two-contact vehicle (axle, bicycle, quarter) on `profile`."""
-    if model is None:
-        from pitchroll.errors import OptionError
-
-        raise OptionError("--model is required for a two-contact vehicle: axle (roll), "
-                          "bicycle (pitch) or quarter; vehicle for a whole vehicle")
-    refuse_inapplicable(model, beta=beta)
-    spacing_m = resolve_spacing(model, spacing)
-    from pitchroll.export import check_outputs
-
-    check_outputs([("--histories", histories_path)], inputs=[profile])
-    vehicle = load_vehicle_with_overrides(vehicle_spec, alpha, beta)
-    road = read_profile_file(profile, units)
-    kwargs: dict[str, Any] = dict(
-        spacing_m=spacing_m, boundary=boundary, lead_in_m=lead_in_m,
-        histories=histories_path is not None,
-    )
-    if solver == "spectral":
-        from pitchroll.spectral import analyze
-
-        result = analyze(road, vehicle, model, speed, **kwargs)
-    elif solver == "nonlinear":  # wheel lift-off: tires that cannot pull
-        from pitchroll.nonlinear import simulate as simulate_nonlinear
-
-        result = simulate_nonlinear(road, vehicle, model, speed, **kwargs)
-    else:
-        from pitchroll.timedomain import simulate
-
-        result = simulate(road, vehicle, model, speed, **kwargs)
-    return result

@@ -100,23 +100,7 @@ def test_lever_rule_where_determinate() -> None:
     rear = w_body * 2.0 / 5.0 + 900.0 * G
     assert v.static_load_N == pytest.approx([front, rear], rel=1e-12)
     # a tractor with a one-axle semitrailer: determinate through the hitch
-    text = TWO_AXLE.replace('name = "two"', 'name = "artic"') + """
-[[vehicle.body]]
-name = "trailer"
-mass = 20000.0
-pitch_inertia = 90000.0
-x = 8.0
-hitch = { body = "truck", x = 4.0 }
-
-[[vehicle.axle]]
-body = "trailer"
-x = 12.0
-unsprung_mass = 700.0
-suspension_stiffness = 7.0e5
-suspension_damping = 1.0e4
-tire_stiffness = 3.5e6
-tire_damping = 1.0e3
-"""
+    text = ARTIC.replace('name = "two"', 'name = "artic"')
     v = assemble(loads(text, "artic.toml"))
     w_trailer = 20000.0 * G
     hitch = w_trailer * (12.0 - 8.0) / (12.0 - 4.0)  # load on the fifth wheel

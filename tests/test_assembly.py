@@ -238,7 +238,11 @@ BAD = [
 def test_bad_files_one_line(tmp_path: Path, case: tuple[str, str, str, list[str]]) -> None:
     _, old, new, words = case
     assert old in TWO_AXLE
-    path = _file(tmp_path, TWO_AXLE.replace(old, new, 1))
+    _refused_in_one_line(_file(tmp_path, TWO_AXLE.replace(old, new, 1)), words)
+
+
+def _refused_in_one_line(path: Path, words: list[str]) -> None:
+    """Loading `path` raises one line that starts with the file name and holds `words`."""
     with pytest.raises(VehicleError) as info:
         load_whole_vehicle(path)
     message = str(info.value)
@@ -289,13 +293,7 @@ BAD_ARTIC = [
 def test_bad_articulated_files(tmp_path: Path, case: tuple[str, str, str, list[str]]) -> None:
     _, old, new, words = case
     assert old in ARTIC
-    path = _file(tmp_path, ARTIC.replace(old, new, 1))
-    with pytest.raises(VehicleError) as info:
-        load_whole_vehicle(path)
-    message = str(info.value)
-    assert "\n" not in message and message.startswith(str(path))
-    for word in words:
-        assert word in message, (word, message)
+    _refused_in_one_line(_file(tmp_path, ARTIC.replace(old, new, 1)), words)
 
 
 def test_pitch_free_body_must_sit_over_its_axle(tmp_path: Path) -> None:

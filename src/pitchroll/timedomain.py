@@ -86,6 +86,11 @@ def _cubic_hold(
     return e[:n, :n], [factorial(j) * e[:n, n + j * m : n + (j + 1) * m] for j in range(4)]
 
 
+#: Samples per chunk of time in :func:`cubic_hold_response` (bounds its working set to a
+#: few arrays of this length per state, whatever the profile's length).
+TIME_CHUNK = 1 << 16
+
+
 def cubic_hold_response(
     ss: dict[str, NDArray[np.float64]],
     splines: list[CubicSpline],
@@ -101,6 +106,12 @@ def cubic_hold_response(
     The splines' pieces from ``first_piece`` on drive the exact cubic-hold recursion
     (:func:`_cubic_hold`), solved mode by mode from rest or, for ``periodic``, in its
     periodic steady state; their derivatives give z' and z'' for the outputs.
+
+    The record is processed in chunks of :data:`TIME_CHUNK` samples, each mode's state
+    carried from one chunk to the next; only the outputs are kept at full length. For
+    ``periodic`` a first pass without outputs gives the modal state after one period
+    from rest, xi_N, and the periodic steady state is the response from rest plus
+    ``xi_N / (1 - lambda^N) lambda^n`` per mode.
 
     Parameters
     ----------
@@ -119,35 +130,58 @@ def cubic_hold_response(
     first_piece : int
         Index of the spline piece that starts at distance 0.
     """
-    x = dx_m * np.arange(n)
-    u = np.vstack([s(x) for s in splines])
-    du = np.vstack([s(x, 1) for s in splines]) * speed_m_s  # z' [m/s]
-    ddu = np.vstack([s(x, 2) for s in splines]) * speed_m_s**2  # z'' [m/s^2]
-    pieces = [s.c[:, first_piece : first_piece + n] for s in splines]  # (4, n or n-1)
-
     A, B = ss["A"], ss["B"]
     phi, gains = _cubic_hold(A, B, dx_m / speed_m_s)
     lam, V = np.linalg.eig(phi)
     Vinv = np.linalg.inv(V)
-    drive = np.zeros((A.shape[0], n))
-    for j in range(4):
-        # coefficient of s^j in time: c[3 - j] (power of x) times v^j
-        a_j = np.vstack([p[3 - j] for p in pieces]) * speed_m_s**j
-        drive[:, : a_j.shape[1]] += gains[j] @ a_j  # x[n+1] - Phi x[n]
-    modal_drive = Vinv @ drive
     n_states = lam.size
-    xi = np.empty((n_states, n), dtype=complex)
-    for k in range(n_states):
-        seq = np.concatenate([[0.0], modal_drive[k]])  # xi[0] = 0, xi[n] = lam xi[n-1] + d[n-1]
-        run = lfilter([1.0], [1.0, -lam[k]], seq)
+    n_pieces = [min(n, s.c.shape[1] - first_piece) for s in splines]  # n or n - 1
+
+    def modal_drive(lo: int, hi: int) -> NDArray[np.complex128]:
+        """``V^-1 (x[k+1] - Phi x[k])`` for the samples k = lo..hi-1 (0 past the last piece)."""
+        drive = np.zeros((n_states, hi - lo))
+        for j in range(4):
+            # coefficient of s^j in time: c[3 - j] (power of x) times v^j
+            a_j = np.vstack([s.c[3 - j, first_piece + lo : first_piece + min(hi, m)]
+                             for s, m in zip(splines, n_pieces, strict=True)])
+            drive[:, : a_j.shape[1]] += gains[j] @ (a_j * speed_m_s**j)
+        return np.asarray(Vinv @ drive)
+
+    def advance(carry: NDArray[np.complex128], lo: int, hi: int) -> NDArray[np.complex128]:
+        """Modal states xi[lo..hi] (hi - lo + 1 columns) from xi[lo] = `carry`:
+        ``xi[k+1] = lambda xi[k] + d[k]``."""
+        d = modal_drive(lo, hi)
+        xi = np.empty((n_states, hi - lo + 1), dtype=complex)
+        xi[:, 0] = carry
+        for k in range(n_states):
+            xi[k, 1:] = lfilter([1.0], [1.0, -lam[k]], d[k], zi=[lam[k] * carry[k]])[0]
+        return xi
+
+    chunks = [(lo, min(lo + TIME_CHUNK, n)) for lo in range(0, n, TIME_CHUNK)]
+    offset = np.zeros(n_states, dtype=complex)
+    if periodic:
+        carry = np.zeros(n_states, dtype=complex)
+        for lo, hi in chunks:
+            carry = advance(carry, lo, hi)[:, -1]
+        offset = carry / (1.0 - lam**n)  # periodic steady state of each mode at sample 0
+    n_out = ss["Cf"].shape[0]
+    force = np.empty((n_out, n))
+    rate = np.empty((n_out, n))
+    carry = np.zeros(n_states, dtype=complex)  # the response from rest
+    for lo, hi in chunks:
+        xi = advance(carry, lo, hi)
+        carry = xi[:, -1]
+        xi = xi[:, :-1]
         if periodic:
-            x0 = run[n] / (1.0 - lam[k] ** n)  # periodic steady state of this mode
-            run = run + x0 * lam[k] ** np.arange(n + 1)
-        xi[k] = run[:n]
-    states = (V @ xi).real
-    force = ss["Cf"] @ states + ss["Df"] @ u + ss["Ef"] @ du
-    dstates = A @ states + B @ u
-    rate = ss["Cf"] @ dstates + ss["Df"] @ du + ss["Ef"] @ ddu
+            xi = xi + offset[:, None] * lam[:, None] ** np.arange(lo, hi)
+        states = (V @ xi).real
+        x = dx_m * np.arange(lo, hi)
+        u = np.vstack([s(x) for s in splines])
+        du = np.vstack([s(x, 1) for s in splines]) * speed_m_s  # z' [m/s]
+        ddu = np.vstack([s(x, 2) for s in splines]) * speed_m_s**2  # z'' [m/s^2]
+        force[:, lo:hi] = ss["Cf"] @ states + ss["Df"] @ u + ss["Ef"] @ du
+        dstates = A @ states + B @ u
+        rate[:, lo:hi] = ss["Cf"] @ dstates + ss["Df"] @ du + ss["Ef"] @ ddu
     return force, rate
 
 

@@ -20,8 +20,10 @@ modal state after one period from rest.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 from scipy.signal import lfilter
 
@@ -91,9 +93,109 @@ def _cubic_hold(
 TIME_CHUNK = 1 << 16
 
 
+class SampledSpline:
+    """The cubic spline through equally spaced samples, kept as samples and knot slopes.
+
+    The same interpolant as ``scipy.interpolate.CubicSpline`` (periodic, or not-a-knot at
+    the ends) on the knots ``x0_m + dx_m * arange(N)``, in O(N) memory: the slopes m_i solve
+    ``m_{i-1} + 4 m_i + m_{i+1} = 3 (y_{i+1} - y_{i-1}) / h`` (de Boor, A Practical Guide to
+    Splines, ch. IV), circulant for ``periodic`` (solved by FFT), tridiagonal with the
+    not-a-knot rows ``m_0 + 2 m_1 = (5 d_0 + d_1) / 2`` (and mirrored) otherwise; each
+    piece is the cubic Hermite polynomial of its end values and slopes. A periodic spline
+    has N pieces (the last one returns to y_0), a not-a-knot one N - 1.
+
+    Parameters
+    ----------
+    values : ndarray, shape (N,)
+        Elevations at the knots [m] (kept by reference, not copied).
+    dx_m : float
+        Knot spacing [m].
+    x0_m : float
+        Position of the first knot [m].
+    periodic : bool
+        Periodic with period ``N dx_m``.
+    """
+
+    def __init__(self, values: NDArray[np.float64], dx_m: float, x0_m: float,
+                 periodic: bool) -> None:
+        y = np.asarray(values, dtype=float)
+        h = float(dx_m)
+        n = y.size
+        self.y, self.h, self.x0, self.periodic = y, h, float(x0_m), periodic
+        if periodic:
+            rhs = np.roll(y, -1)
+            rhs -= np.roll(y, 1)
+            rhs *= 3.0 / h
+            spectrum = np.fft.rfft(rhs)
+            del rhs
+            spectrum /= 4.0 + 2.0 * np.cos(2.0 * np.pi * np.arange(spectrum.size) / n)
+            self.m = np.fft.irfft(spectrum, n=n)
+        else:
+            from scipy.linalg import solve_banded
+
+            if n < 4:
+                raise ValueError("a not-a-knot spline needs 4 samples or more")
+            d = np.diff(y) / h  # slope of each piece
+            rhs = np.empty(n)
+            rhs[1:-1] = d[:-1]
+            rhs[1:-1] += d[1:]
+            rhs[1:-1] *= 3.0
+            rhs[0] = (5.0 * d[0] + d[1]) / 2.0
+            rhs[-1] = (5.0 * d[-1] + d[-2]) / 2.0
+            del d
+            ab = np.ones((3, n))
+            ab[1] = 4.0
+            ab[0, 1] = 2.0  # first row: m_0 + 2 m_1
+            ab[1, 0] = 1.0
+            ab[1, -1] = 1.0  # last row: 2 m_{N-2} + m_{N-1}
+            ab[2, -2] = 2.0
+            self.m = solve_banded((1, 1), ab, rhs, overwrite_ab=True, overwrite_b=True,
+                                  check_finite=False)
+        self.n_pieces = n if periodic else n - 1
+
+    def _ends(self, i: NDArray[np.intp]) -> tuple[NDArray[np.float64], ...]:
+        """Start value, end value, start slope, end slope of the pieces `i`."""
+        j = i + 1
+        if self.periodic:
+            j[j == self.y.size] = 0
+        return self.y[i], self.y[j], self.m[i], self.m[j]
+
+    def pieces(self, lo: int, hi: int) -> NDArray[np.float64]:
+        """Coefficients of the pieces lo..hi-1, shape (4, k), highest power first (as
+        ``CubicSpline.c``): ``z = c0 t^3 + c1 t^2 + c2 t + c3``, t from the piece's start [m]."""
+        return self.pieces_at(np.arange(lo, min(hi, self.n_pieces)))
+
+    def __call__(self, x_m: ArrayLike, nu: int = 0) -> NDArray[np.float64]:
+        """The spline's `nu`-th derivative (0, 1, 2) at `x_m` [m] (m, m/m, 1/m)."""
+        x_all = np.asarray(x_m, dtype=float)
+        out = np.empty(x_all.shape)
+        for lo in range(0, x_all.size, TIME_CHUNK):  # in chunks: a few arrays of TIME_CHUNK
+            x = x_all.flat[lo : lo + TIME_CHUNK]
+            i = np.clip(np.floor((x - self.x0) / self.h).astype(np.intp), 0,
+                        self.n_pieces - 1)
+            c = self.pieces_at(i)
+            t = x - (self.x0 + self.h * i)
+            if nu == 0:
+                part = ((c[0] * t + c[1]) * t + c[2]) * t + c[3]
+            elif nu == 1:
+                part = (3.0 * c[0] * t + 2.0 * c[1]) * t + c[2]
+            else:
+                part = 6.0 * c[0] * t + 2.0 * c[1]
+            out.flat[lo : lo + TIME_CHUNK] = part
+        return out
+
+    def pieces_at(self, i: NDArray[np.intp]) -> NDArray[np.float64]:
+        """:meth:`pieces` for the piece indices `i`."""
+        y0, y1, m0, m1 = self._ends(i)
+        h = self.h
+        slope = (y1 - y0) / h
+        t = (m0 + m1 - 2.0 * slope) / h
+        return np.vstack([t / h, (slope - m0) / h - t, m0, y0])
+
+
 def cubic_hold_response(
     ss: dict[str, NDArray[np.float64]],
-    splines: list[CubicSpline],
+    splines: Sequence[CubicSpline | SampledSpline],
     n: int,
     dx_m: float,
     speed_m_s: float,
@@ -117,7 +219,7 @@ def cubic_hold_response(
     ----------
     ss : dict of ndarray
         ``x' = A x + B z``, ``F = Cf x + Df z + Ef z'``.
-    splines : list of CubicSpline
+    splines : list of CubicSpline or SampledSpline
         Each input's elevation [m] against distance [m].
     n : int
         Number of samples.
@@ -135,15 +237,19 @@ def cubic_hold_response(
     lam, V = np.linalg.eig(phi)
     Vinv = np.linalg.inv(V)
     n_states = lam.size
-    n_pieces = [min(n, s.c.shape[1] - first_piece) for s in splines]  # n or n - 1
+    def coefficients(s: CubicSpline | SampledSpline, lo: int, hi: int) -> NDArray[np.float64]:
+        """Pieces lo..hi-1 of `s` (fewer past its last piece), highest power first."""
+        if isinstance(s, SampledSpline):
+            return s.pieces(lo, hi)
+        return np.asarray(s.c[:, lo:hi])
 
     def modal_drive(lo: int, hi: int) -> NDArray[np.complex128]:
         """``V^-1 (x[k+1] - Phi x[k])`` for the samples k = lo..hi-1 (0 past the last piece)."""
         drive = np.zeros((n_states, hi - lo))
+        coefs = [coefficients(s, first_piece + lo, first_piece + hi) for s in splines]
         for j in range(4):
             # coefficient of s^j in time: c[3 - j] (power of x) times v^j
-            a_j = np.vstack([s.c[3 - j, first_piece + lo : first_piece + min(hi, m)]
-                             for s, m in zip(splines, n_pieces, strict=True)])
+            a_j = np.vstack([c[3 - j] for c in coefs])
             drive[:, : a_j.shape[1]] += gains[j] @ (a_j * speed_m_s**j)
         return np.asarray(Vinv @ drive)
 
@@ -224,13 +330,12 @@ def simulate(
     tracks = st.tracks
     n_before = int(np.ceil((spacing_m or 0.0) / dx)) + 8  # flat road ahead of the start
 
-    def spline(values: NDArray[np.float64]) -> CubicSpline:
+    def spline(values: NDArray[np.float64]) -> SampledSpline:
         if periodic:
-            return CubicSpline(dx * np.arange(n + 1), np.append(values, values[0]),
-                               bc_type="periodic")
+            return SampledSpline(values, dx, 0.0, periodic=True)
         # flat road (z = 0, the start value) before the first sample, as in the spectral pad
-        return CubicSpline(dx * np.arange(-n_before, n),
-                           np.concatenate([np.zeros(n_before), values]))
+        return SampledSpline(np.concatenate([np.zeros(n_before), values]), dx,
+                             -n_before * dx, periodic=False)
 
     def felt(row: NDArray[np.float64], footprint: float) -> NDArray[np.float64]:
         """The track as the tire feels it (footprint filter)."""

@@ -212,8 +212,8 @@ def cubic_hold_response(
     The record is processed in chunks of :data:`TIME_CHUNK` samples, each mode's state
     carried from one chunk to the next; only the outputs are kept at full length. For
     ``periodic`` a first pass without outputs gives the modal state after one period
-    from rest, xi_N, and the periodic steady state is the response from rest plus
-    ``xi_N / (1 - lambda^N) lambda^n`` per mode.
+    from rest, xi_N, and the second pass starts from the periodic steady state
+    ``xi[0] = xi_N / (1 - lambda^N)`` per mode.
 
     Parameters
     ----------
@@ -273,13 +273,11 @@ def cubic_hold_response(
     n_out = ss["Cf"].shape[0]
     force = np.empty((n_out, n))
     rate = np.empty((n_out, n))
-    carry = np.zeros(n_states, dtype=complex)  # the response from rest
+    carry = offset  # rest, or the periodic steady state at sample 0
     for lo, hi in chunks:
         xi = advance(carry, lo, hi)
         carry = xi[:, -1]
         xi = xi[:, :-1]
-        if periodic:
-            xi = xi + offset[:, None] * lam[:, None] ** np.arange(lo, hi)
         states = (V @ xi).real
         x = dx_m * np.arange(lo, hi)
         u = np.vstack([s(x) for s in splines])

@@ -22,7 +22,7 @@ rounded up with ``scipy.fft.next_fast_len``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -103,6 +103,8 @@ def force_spectra(
     params: ModelParameters,
     speed_m_s: float,
     spacing_m: float | None = None,
+    *,
+    out: CArray | None = None,
 ) -> CArray:
     """Spectra of the dynamic pavement forces, for all parameter sets at once.
 
@@ -115,6 +117,10 @@ def force_spectra(
         Speed [m/s]; omega = kappa v.
     spacing_m : float, optional
         Contact spacing l for the bicycle model [m].
+    out : ndarray, shape (n_contacts, n_freq), complex, optional
+        For one parameter set: where to write the force spectra; it may be
+        ``road.spectra`` itself (each block of frequencies is read before it is
+        written), which saves a copy when the road spectrum is not needed again.
 
     Returns
     -------
@@ -124,9 +130,10 @@ def force_spectra(
         the working set stays a small multiple of the profile's samples.
     """
     n_freq = road.kappa_rad_per_m.size
-    if np.ndim(params.sprung_mass) == 0 and n_freq > FREQUENCY_BLOCK:
+    if np.ndim(params.sprung_mass) == 0 and (n_freq > FREQUENCY_BLOCK or out is not None):
         n_contacts = 1 if road.setup.model == "quarter" else 2
-        out = np.empty((n_contacts, n_freq), dtype=complex)
+        if out is None:
+            out = np.empty((n_contacts, n_freq), dtype=complex)
         for lo in range(0, n_freq, FREQUENCY_BLOCK):
             part = slice(lo, min(lo + FREQUENCY_BLOCK, n_freq))
             sub = RoadSpectrum(setup=road.setup, spectra=road.spectra[:, part],
@@ -215,10 +222,15 @@ def statistics(
         w[0] = 0.0  # the mean is not part of the standard deviation
         if n % 2 == 0:
             w[-1] = 0.0
-        power = forces.real**2 + forces.imag**2  # |F_k|^2; |i omega F_k|^2 = omega^2 |F_k|^2
-        f_std = np.sqrt(power @ w) / n
-        r_std = np.sqrt(power @ (w * omega**2)) / n
-        return f_std, r_std, None, None
+        f_sum = np.zeros(forces.shape[:-1])
+        r_sum = np.zeros(forces.shape[:-1])
+        w_rate = w * omega**2
+        for lo in range(0, omega.size, FREQUENCY_BLOCK):  # in blocks: no full-length |F_k|^2
+            part = forces[..., lo : lo + FREQUENCY_BLOCK]
+            power = part.real**2 + part.imag**2  # |F_k|^2; |i omega F_k|^2 = omega^2 |F_k|^2
+            f_sum += power @ w[lo : lo + FREQUENCY_BLOCK]
+            r_sum += power @ w_rate[lo : lo + FREQUENCY_BLOCK]
+        return np.sqrt(f_sum) / n, np.sqrt(r_sum) / n, None, None
     rate = forces * (1j * omega)
     f_hist = np.fft.irfft(forces, n=road.n_fft, axis=-1)[..., : road.n_data]
     r_hist = np.fft.irfft(rate, n=road.n_fft, axis=-1)[..., : road.n_data]
@@ -284,7 +296,13 @@ def analyze(
     if st.boundary == "lead-in":
         pad = bnd.pad_samples([vehicle], model, speed_m_s, st.dx_m)
     road = road_spectrum(st, pad)
-    forces = force_spectra(road, ModelParameters.from_vehicle(vehicle), speed_m_s, spacing_m)
+    # the conditioned tracks are not needed after the transform (only their shape is)
+    st = replace(st, tracks=np.broadcast_to(np.float64(0.0), st.tracks.shape))
+    road = replace(road, setup=st)
+    n_contacts = 1 if model == "quarter" else 2
+    # the road spectrum is not used again: the force spectra overwrite it when shapes match
+    forces = force_spectra(road, ModelParameters.from_vehicle(vehicle), speed_m_s, spacing_m,
+                           out=road.spectra if road.spectra.shape[0] == n_contacts else None)
     f_std, r_std, f_hist, r_hist = statistics(
         road, forces, speed_m_s, st.first_sample, histories=histories
     )

@@ -463,15 +463,25 @@ class RoadProfile:
         masks = np.zeros(self.elevation_m.shape, dtype=bool)
         for i, zi in enumerate(self.elevation_m):
             if window_samples == 3:  # the median of three, without importing scipy.ndimage
-                a = np.concatenate([zi[:1], zi[:-1]])
-                c = np.concatenate([zi[1:], zi[-1:]])
-                median = np.maximum(np.minimum(a, zi), np.minimum(np.maximum(a, zi), c))
+                # in place: at most three track-length arrays at a time
+                median = np.empty_like(zi)  # the sample before (the first repeated) ...
+                median[0], median[1:] = zi[0], zi[:-1]
+                after = np.empty_like(zi)  # ... and after (the last repeated)
+                after[:-1], after[-1] = zi[1:], zi[-1]
+                low = np.minimum(median, zi)
+                np.maximum(median, zi, out=median)
+                np.minimum(median, after, out=median)
+                del after
+                np.maximum(low, median, out=median)  # max(min(a, z), min(max(a, z), c))
+                del low
             else:
                 from scipy.ndimage import median_filter
 
                 median = median_filter(zi, size=window_samples, mode="nearest")
-            residual = zi - median
-            sigma = 1.4826 * float(np.median(np.abs(residual - np.median(residual))))
+            residual = np.subtract(zi, median, out=median)
+            deviation = np.abs(residual - np.median(residual))
+            sigma = 1.4826 * float(np.median(deviation, overwrite_input=True))
+            del deviation
             masks[i] = np.abs(residual) > max(threshold * sigma, min_height_m)
             if masks[i].sum() > zi.size // 2:
                 raise ProfileError(

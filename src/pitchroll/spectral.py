@@ -85,7 +85,10 @@ def road_spectrum(setup: bnd.Setup, pad_samples: int = 0) -> RoadSpectrum:
 
         n_fft = next_fast_len(n + max(pad_samples, 8), real=True)
         tracks = bnd.extend(setup.tracks, n_fft, setup.dx_m)
-    spectra = np.fft.rfft(tracks, axis=-1)
+    # row by row into one array: the transform's working set is one row, not all tracks
+    spectra = np.empty((tracks.shape[0], n_fft // 2 + 1), dtype=complex)
+    for i, row in enumerate(tracks):
+        spectra[i] = np.fft.rfft(row)
     if n_fft % 2 == 0:
         spectra[:, -1] = 0.0  # Nyquist component left out (see module docstring)
     kappa = np.asarray(2.0 * np.pi * np.arange(spectra.shape[-1]) / (n_fft * setup.dx_m),

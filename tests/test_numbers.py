@@ -101,10 +101,14 @@ def test_implausible_vehicle_file_is_one_line(tmp_path: Path) -> None:
                              "--vehicle", str(path), *extra), "tire_stiffness")
 
 
-def test_the_golden_car_is_plausible() -> None:
-    """The per-unit IRI golden car (1 kg, 63.3 N/m, 653 N/m) stays inside the ranges."""
+def test_the_golden_car_is_plausible_and_its_unit_slips_are_not() -> None:
+    """The per-unit IRI golden car (1 kg, 63.3 N/m, 653 N/m: 1.3 Hz body, 10.5 Hz wheel hop)
+    passes the ranges; its tire stiffness in the wrong unit (1000x too soft: a 0.33 Hz wheel
+    hop) does not."""
     car = preset("iri-golden-car")
-    assert car.sprung_mass == 1.0
+    assert car.with_values(tire_stiffness=(653.0, 653.0)) == car
+    with pytest.raises(VehicleError, match="natural frequency"):
+        car.with_values(tire_stiffness=(0.653, 0.653))
 
 
 def test_results_are_finite_or_refused() -> None:

@@ -64,7 +64,11 @@ Summary
 Hot spots
     Cells whose amplification lies in the top 1 % of the map (and above 1), merged on
     each wheel path into stretches when less than ``merge_m`` apart; each names the
-    vehicle type and wheel that contributes most to A at its peak.
+    vehicle type and wheel that contributes most to A at its peak. On a road that is a loop
+    (the ``periodic`` boundary) a stretch may run across the end of the map: it is one
+    stretch, from its start near the end to its end near the start (``end_m < start_m``).
+    The ``closed`` boundary's loop is the solver's closure of a road whose ends are far
+    apart, so there a stretch at each end stays two places.
 
 Many roads
     :func:`network` runs :func:`road_summary` per road (on a Dask client when given) and
@@ -1027,6 +1031,12 @@ class FleetMap:
         Footprints the solutions used [m].
     hotspots : tuple of dict
         Merged stretches (see :func:`hotspots`).
+    periodic : bool
+        The road is a loop (the ``periodic`` boundary: a test track, or a profile taken to
+        repeat): the position after the last is the first, so a hot stretch may run across
+        the end (:func:`hotspots`). False for ``closed`` (its loop is the solver's closure
+        of a road whose ends are far apart: a stretch at each end is two places) and
+        ``lead-in``.
     """
 
     x_m: FArray
@@ -1048,6 +1058,7 @@ class FleetMap:
     boundary: str = "closed"
     footprint_m: tuple[float, ...] = ()
     hotspots: tuple[dict[str, Any], ...] = field(default=())
+    periodic: bool = False
 
     @property
     def dx_m(self) -> float:
@@ -1083,6 +1094,7 @@ class FleetMap:
                 "source": self.source, "boundary": self.boundary, "exponent": self.exponent,
                 "reference_wheel_load_N": self.reference_wheel_load_N,
                 "footprint_m": list(self.footprint_m), "software": "pitchroll fleet",
+                "periodic": int(self.periodic),
             },
         )
 
@@ -1259,9 +1271,43 @@ def fleet_map(run: FleetRun, exponent: float = DEFAULT_EXPONENT, *,
         exponent=float(exponent), reference_wheel_load_N=p_ref,
         contributors=tuple(contributors), contribution_index=contrib_idx,
         contribution_share=contrib_share, source=run.profile.source, boundary=run.boundary,
-        footprint_m=footprints,
+        footprint_m=footprints, periodic=run.boundary == "periodic",
     )
     return replace(fmap, hotspots=hotspots(fmap, hotspot_fraction, merge_m))
+
+
+def hot_runs(hot: NDArray[np.int64], n: int, gap: int,
+             periodic: bool = False) -> list[tuple[int, int]]:
+    """Hot cells merged into stretches: (first, last) cell index of each, in order.
+
+    Parameters
+    ----------
+    hot : ndarray of int
+        Indices of the hot cells, increasing, in ``[0, n)``.
+    n : int
+        Cells on the wheel path.
+    gap : int
+        Hot cells at most this many cells apart are one stretch.
+    periodic : bool
+        The cells are a loop (cell n - 1 is followed by cell 0): the stretch that runs off
+        the end and the one that starts at the beginning are one, given as ``(first,
+        last)`` with ``last < first`` (listed last).
+
+    Returns
+    -------
+    list of (int, int)
+    """
+    if hot.size == 0:
+        return []
+    breaks = np.flatnonzero(np.diff(hot) > gap)
+    starts = np.concatenate(([0], breaks + 1))
+    ends = np.concatenate((breaks, [hot.size - 1]))
+    runs = [(int(hot[a]), int(hot[b])) for a, b in zip(starts, ends, strict=True)]
+    # across the loop's end: from the last hot cell to the first, hot[0] + n - hot[-1] cells
+    if periodic and len(runs) > 1 and int(hot[0]) + n - int(hot[-1]) <= gap:
+        first, last = runs.pop(0), runs.pop()
+        runs.append((last[0], first[1]))
+    return runs
 
 
 def hotspots(fmap: FleetMap, fraction: float = HOTSPOT_FRACTION,
@@ -1281,25 +1327,26 @@ def hotspots(fmap: FleetMap, fraction: float = HOTSPOT_FRACTION,
     tuple of dict
         Highest peak first: ``rank, wheel_path, start_m, end_m, length_m, peak_m,
         peak_amplification, mean_amplification, damage_share`` (of the path's aggregate),
-        ``top_contributor`` and ``top_contributor_share`` (of A at the peak).
+        ``top_contributor`` and ``top_contributor_share`` (of A at the peak). On a loop
+        (``fmap.periodic``: the ``periodic`` boundary) a stretch that runs across the end
+        of the map is one stretch: ``start_m`` is its first position (near the end of the
+        map), ``end_m`` its last
+        (near the start), so ``end_m < start_m``; ``length_m``, the peak, the means and
+        the damage share count each of its positions once.
     """
     amp = fmap.amplification
     threshold = float(np.quantile(amp, 1.0 - fraction, method="inverted_cdf"))
     dx = fmap.dx_m
     gap = max(1, int(math.floor(merge_m / dx + 1e-9))) if np.isfinite(dx) else 1
+    n = amp.shape[1]
     out: list[dict[str, Any]] = []
     for ip, path in enumerate(fmap.wheel_paths):
         hot = np.flatnonzero((amp[ip] >= threshold) & (amp[ip] > 1.0 + 1e-12))
-        if hot.size == 0:
-            continue
-        breaks = np.flatnonzero(np.diff(hot) > gap)
-        starts = np.concatenate(([0], breaks + 1))
-        ends = np.concatenate((breaks, [hot.size - 1]))
         total = fmap.aggregate[ip].sum()
-        for a, b in zip(starts, ends, strict=True):
-            i0, i1 = int(hot[a]), int(hot[b])
-            seg = amp[ip, i0: i1 + 1]
-            ipk = i0 + int(np.argmax(seg))
+        for i0, i1 in hot_runs(hot, n, gap, fmap.periodic):
+            cells = (i0 + np.arange((i1 - i0) % n + 1)) % n  # in order along the road
+            seg = amp[ip, cells]
+            ipk = int(cells[int(np.argmax(seg))])
             who = ""
             share = float("nan")
             if fmap.contribution_index is not None and fmap.contributors:
@@ -1310,11 +1357,11 @@ def hotspots(fmap: FleetMap, fraction: float = HOTSPOT_FRACTION,
                 "wheel_path": int(path),
                 "start_m": float(fmap.x_m[i0]),
                 "end_m": float(fmap.x_m[i1]),
-                "length_m": float(fmap.x_m[i1] - fmap.x_m[i0] + dx),
+                "length_m": float(cells.size * dx),
                 "peak_m": float(fmap.x_m[ipk]),
                 "peak_amplification": float(amp[ip, ipk]),
                 "mean_amplification": float(seg.mean()),
-                "damage_share": float(fmap.aggregate[ip, i0: i1 + 1].sum() / total),
+                "damage_share": float(fmap.aggregate[ip, cells].sum() / total),
                 "top_contributor": who,
                 "top_contributor_share": share,
             })
@@ -1457,8 +1504,12 @@ def plot_map(fmap: FleetMap, profile: RoadProfile | None = None, axes: Any = Non
         bottom.plot(fmap.x_m, fmap.amplification[ip], lw=0.5, alpha=0.8,
                     label=f"wheel path {path}")
     for h in fmap.hotspots:
+        spans = [(h["start_m"], h["end_m"] + fmap.dx_m)]
+        if h["end_m"] < h["start_m"]:  # across the loop's end: shaded at both ends
+            spans = [(h["start_m"], fmap.x_m[-1] + fmap.dx_m), (fmap.x_m[0], spans[0][1])]
         for ax in (top, bottom):
-            ax.axvspan(h["start_m"], h["end_m"] + fmap.dx_m, color="red", alpha=0.2, lw=0)
+            for a, b in spans:
+                ax.axvspan(a, b, color="red", alpha=0.2, lw=0)
     for h in fmap.hotspots[:20]:
         bottom.plot([h["peak_m"]], [h["peak_amplification"]], "v", color="red", ms=4)
         if h["rank"] <= 5:

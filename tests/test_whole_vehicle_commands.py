@@ -197,7 +197,7 @@ def test_cli_damage_whole_vehicle_table_and_plot(tmp_path: Path) -> None:
     assert "tridem (axles 3-5)" in out.stdout and "wheel path (all axles)" in out.stdout
 
 
-@pytest.mark.parametrize("extra", [["--payload-factor", "1.5"], ["--spacing", "4"],
+@pytest.mark.parametrize("extra", [["--payload-body", "cab"], ["--spacing", "4"],
                                    ["--model", "axle"], ["--distribution", "uniform"]])
 def test_cli_damage_whole_vehicle_refusals(tmp_path: Path, extra: list[str]) -> None:
     prof = write_profile(tmp_path / "road.csv")

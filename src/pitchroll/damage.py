@@ -96,6 +96,27 @@ Overweight and load-distribution scenarios
 
         beta = ((1 - phi) beta_v + F phi beta_p) / ((1 - phi) + F phi)          (D8)
 
+Overweight whole vehicles
+    The same rule on a whole vehicle (:mod:`pitchroll.assembly`): the payload lies on one
+    body, by default the heaviest (the semitrailer of a tractor-semitrailer, the body of a
+    rigid truck or bus; the rule :mod:`pitchroll.fleet` uses), and is the share phi of
+    that body's mass at the legal load. It lies as the body's own mass does (the two-contact
+    rule with ``distribution=None``: the same centre of mass, the same radii of gyration),
+    so with s = (1 - phi) + F phi
+
+        m_b' = s m_b,   I_pitch' = s I_pitch,   I_roll' = s I_roll,   x_b' = x_b   (D13)
+
+    and nothing else changes: the other bodies, the groups' beams, the unsprung masses,
+    the springs, dampers and tires stay as they are. The static wheel loads are not scaled:
+    they come again from the static equilibrium of the assembled model under gravity
+    (:func:`pitchroll.assembly.assemble`), so they follow the geometry: the lever rule on
+    a statically determinate vehicle, the stiffness share on three axles under one body,
+    part of a semitrailer's payload carried through the fifth wheel to the tractor's axles;
+    they sum to the new weight. For one body on two wheels in line (the bicycle model as a
+    whole vehicle), (D13) is :func:`loaded_vehicle` with ``distribution=None``. How the
+    payload lies inside the body (``distribution``) is a two-contact notion (it sets beta
+    only) and is refused for whole vehicles: change the body's inertias in the file.
+
 References
 ----------
 .. [AASHO1962] Highway Research Board, "The AASHO Road Test, Report 5: Pavement
@@ -1092,6 +1113,71 @@ def loaded_vehicle(
     return vehicle.with_values(sprung_mass=mass, beta=beta, name=label)
 
 
+def payload_body_index(vehicle: Any, body: str | None = None) -> int:
+    """Index of the body of a whole vehicle that carries the payload, Eq (D13).
+
+    Parameters
+    ----------
+    vehicle : pitchroll.assembly.WholeVehicle
+    body : str, optional
+        The body's name; default the heaviest body (the first of equals).
+
+    Raises
+    ------
+    OptionError
+        No body of that name.
+    """
+    bodies = list(vehicle.body)
+    if body is None:
+        return max(range(len(bodies)), key=lambda i: (bodies[i].mass, -i))
+    names = [b.name for b in bodies]
+    if body not in names:
+        raise OptionError(f"payload body '{body}' is not a body of the vehicle "
+                          f"'{vehicle.name}'; bodies: {', '.join(names)}")
+    return names.index(body)
+
+
+def loaded_whole_vehicle(
+    vehicle: Any,
+    payload_factor: float = 1.0,
+    payload_fraction: float = DEFAULT_PAYLOAD_FRACTION,
+    body: str | None = None,
+) -> Any:
+    """The whole vehicle with its payload scaled by `payload_factor`, Eq (D13).
+
+    Parameters
+    ----------
+    vehicle : pitchroll.assembly.WholeVehicle or AssembledVehicle
+        At the legal load.
+    payload_factor : float
+        F [-], > 0; multiplies the payload (1 = legal load).
+    payload_fraction : float
+        phi, share of the payload body's mass that is payload at the legal load [-],
+        in [0, 1).
+    body : str, optional
+        The body carrying the payload (:func:`payload_body_index`; default the heaviest).
+
+    Returns
+    -------
+    pitchroll.assembly.WholeVehicle
+        The description with that body's mass and inertias times (1 - phi) + F phi,
+        validated again; assemble it for its static loads (they follow the geometry).
+    """
+    _check_payload(payload_factor, payload_fraction)
+    desc = getattr(vehicle, "description", vehicle)  # an assembled vehicle: its description
+    k = payload_body_index(desc, body)
+    scale = (1.0 - payload_fraction) + payload_factor * payload_fraction
+    if payload_factor == 1.0:
+        return desc
+    chosen = desc.body[k]
+    changes: dict[str, Any] = {f"body.{k + 1}.mass": chosen.mass * scale}
+    for name in ("pitch_inertia", "roll_inertia"):
+        if getattr(chosen, name) is not None:
+            changes[f"body.{k + 1}.{name}"] = getattr(chosen, name) * scale
+    changes["name"] = f"{desc.name} x{payload_factor:g} payload"
+    return desc.with_values(changes)
+
+
 @dataclass(frozen=True)
 class Scenario:
     """One payload factor and distribution, against the legal load with the same distribution.
@@ -1105,6 +1191,9 @@ class Scenario:
         phi [-].
     loaded, legal : DamageAssessment
         At F and at F = 1.
+    payload_body : str, optional
+        A whole vehicle's body that carries the payload, Eq (D13); None for the
+        two-contact models.
     """
 
     payload_factor: float
@@ -1112,14 +1201,25 @@ class Scenario:
     payload_fraction: float
     loaded: DamageAssessment
     legal: DamageAssessment
+    payload_body: str | None = None
 
     @property
     def esal_ratio(self) -> float:
-        """Dynamic ESALs against the dynamic ESALs at the legal load [-]."""
+        """Dynamic ESALs against the dynamic ESALs at the legal load [-]; for a whole
+        vehicle, the ESALs by axle groups (Eq D12)."""
+        if self.loaded.equivalency is not None and self.legal.equivalency is not None:
+            return self.loaded.equivalency.esal_dynamic / self.legal.equivalency.esal_dynamic
         return self.loaded.esal.dynamic / self.legal.esal.dynamic
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain JSON-ready values (SI)."""
+        """Plain JSON-ready values (SI).
+
+        Two-contact models: the scenario's keys with the assessment under ``loaded``. A
+        whole vehicle keeps the flat keys of its assessment (:meth:`DamageAssessment.to_dict`,
+        the JSON scripts already read) and adds the scenario's beside them.
+        """
+        if self.loaded.result.model == "vehicle":
+            return self._vehicle_dict()
         return {
             "payload_factor": self.payload_factor,
             "distribution": self.distribution,
@@ -1132,6 +1232,32 @@ class Scenario:
                 "esal_dynamic": self.legal.esal.dynamic,
                 "beta": (None if self.legal.result.model == "quarter"
                          else self.legal.result.vehicle.beta),
+            },
+            "esal_ratio_to_legal": self.esal_ratio,
+        }
+
+    def _vehicle_dict(self) -> dict[str, Any]:
+        loaded, legal = self.loaded, self.legal
+        assert loaded.equivalency is not None and legal.equivalency is not None
+        return {
+            **loaded.to_dict(),
+            "payload_factor": self.payload_factor,
+            "distribution": None,
+            "payload_fraction": self.payload_fraction,
+            "payload_body": self.payload_body,
+            "weight_N": loaded.result.vehicle.weight_N,
+            "legal": {
+                "weight_N": legal.result.vehicle.weight_N,
+                "static_load_N": legal.factors.static_load_N.tolist(),
+                "axle_load_N": legal.equivalency.axle_load_N.tolist(),
+                "dlc": legal.factors.dlc.tolist(),
+                "damage_dynamic": legal.factors.dynamic.tolist(),
+                "axle_equivalency_static": legal.equivalency.axle_static.tolist(),
+                "axle_equivalency_dynamic": legal.equivalency.axle_dynamic.tolist(),
+                "esal_static": legal.esal.static,
+                "esal_dynamic": legal.esal.dynamic,
+                "esal_groups_static": legal.equivalency.esal_static,
+                "esal_groups_dynamic": legal.equivalency.esal_dynamic,
             },
             "esal_ratio_to_legal": self.esal_ratio,
         }
@@ -1193,6 +1319,71 @@ def scenario(
         payload_fraction=float(payload_fraction),
         loaded=loaded,
         legal=legal,
+    )
+
+
+def vehicle_scenario(
+    profile: RoadProfile,
+    vehicle: Any,
+    speed_m_s: float,
+    *,
+    payload_factor: float = 1.0,
+    payload_fraction: float = DEFAULT_PAYLOAD_FRACTION,
+    payload_body: str | None = None,
+    exponent: float = DEFAULT_EXPONENT,
+    boundary: str = "closed",
+    footprint_m: float | None = None,
+    structural_number: float = DEFAULT_STRUCTURAL_NUMBER,
+    terminal_serviceability: float = DEFAULT_TERMINAL_SERVICEABILITY,
+    legal: DamageAssessment | None = None,
+) -> Scenario:
+    """:func:`scenario` for a whole vehicle: overloaded by Eq (D13), and at the legal load.
+
+    Parameters
+    ----------
+    profile : RoadProfile
+        One track (``wheel_paths = 1``) or two.
+    vehicle : pitchroll.assembly.WholeVehicle or AssembledVehicle
+        At the legal load.
+    speed_m_s : float
+        Speed [m/s].
+    payload_factor, payload_fraction : float
+        F [-] and phi [-], see :func:`loaded_whole_vehicle`.
+    payload_body : str, optional
+        The body carrying the payload (default the heaviest, :func:`payload_body_index`).
+    exponent : float
+        n [-].
+    boundary : {"closed", "lead-in", "periodic"}
+    footprint_m : float, optional
+        Tire footprint of every wheel [m] (default: the file's).
+    structural_number, terminal_serviceability : float
+        For the LEF.
+    legal : DamageAssessment, optional
+        The legal-load assessment if already computed.
+    """
+    from pitchroll import multibody
+    from pitchroll.assembly import assemble
+
+    _check_exponent(exponent)
+    desc = getattr(vehicle, "description", vehicle)
+    body = desc.body[payload_body_index(desc, payload_body)].name
+
+    def run(factor: float) -> DamageAssessment:
+        loaded = assemble(loaded_whole_vehicle(desc, factor, payload_fraction, body))
+        r = multibody.analyze(profile, loaded, speed_m_s, boundary=boundary,
+                              footprint_m=footprint_m, histories=True)
+        return assess(r, exponent, structural_number, terminal_serviceability)
+
+    loaded = run(payload_factor)
+    if legal is None:
+        legal = loaded if payload_factor == 1.0 else run(1.0)
+    return Scenario(
+        payload_factor=float(payload_factor),
+        distribution=None,
+        payload_fraction=float(payload_fraction),
+        loaded=loaded,
+        legal=legal,
+        payload_body=body,
     )
 
 

@@ -50,11 +50,17 @@ def _check_plot_path(path: str) -> None:
 )
 @click.option(
     "--payload-factor", type=NUMBER, default=1.0, show_default=True,
-    help="Payload multiplier F [-], > 0 (1 = legal load).",
+    help="Payload multiplier F [-], > 0 (1 = legal load). A whole vehicle: the payload body's "
+    "mass and inertias scale, the static axle loads follow from its equilibrium.",
 )
 @click.option(
     "--payload-fraction", type=NUMBER, default=0.6, show_default=True,
-    help="Share of the legal sprung mass that is payload [-], in [0, 1).",
+    help="Share of the legal sprung mass that is payload [-], in [0, 1) (a whole vehicle: "
+    "of the payload body's mass).",
+)
+@click.option(
+    "--payload-body", default=None, metavar="NAME",
+    help="Whole vehicles: the body that carries the payload [default: the heaviest].",
 )
 @click.option(
     "--distribution", type=click.Choice(["uniform", "concentrated", "split"]), default=None,
@@ -86,6 +92,7 @@ def command(
     exponent: float,
     payload_factor: float,
     payload_fraction: float,
+    payload_body: str | None,
     distribution: str | None,
     boundary: str,
     structural_number: float,
@@ -99,7 +106,9 @@ def command(
     The damage is also computed at the legal load (payload factor 1, same
     distribution) and the dynamic ESALs are compared with it. A whole vehicle (``--model
     vehicle``, or a whole-vehicle file or preset) gets the equivalency per wheel, per axle
-    and per axle group (tandem, tridem) besides.
+    and per axle group (tandem, tridem) besides; its payload lies on one body (the
+    heaviest, or --payload-body), whose mass and inertias scale, and its axle loads come
+    from the static equilibrium again (docs/damage.md).
     """
     try:
         speed = speed_m_s(speed_kmh)
@@ -123,9 +132,9 @@ def command(
             if value is not None:
                 raise OptionError(f"{option} does not apply to a whole vehicle: its geometry "
                                   "and masses are in the vehicle file")
-        if payload_factor != 1.0:
-            raise OptionError("--payload-factor does not apply to a whole vehicle yet: "
-                              "change the bodies' masses (sweep --set body.N.mass=...)")
+    elif payload_body is not None:
+        raise OptionError("--payload-body applies to whole vehicles only (a two-contact "
+                          "vehicle has one sprung mass)")
     elif model is None:
         raise OptionError("--model is required for a two-contact vehicle: axle (roll), "
                           "bicycle (pitch) or quarter; vehicle for a whole vehicle")
@@ -139,7 +148,8 @@ def command(
     check_outputs([("--plot", plot_path)], inputs=[profile])
     if whole:
         _whole_vehicle(profile, vehicle_spec, speed, boundary, exponent, structural_number,
-                       terminal_serviceability, as_json, plot_path, units)
+                       terminal_serviceability, as_json, plot_path, units,
+                       payload_factor, payload_fraction, payload_body)
         return
     assert model is not None
     vehicle = load_vehicle_with_overrides(vehicle_spec, alpha, beta)
@@ -173,24 +183,43 @@ def command(
 
 def _whole_vehicle(profile: str, vehicle_spec: str, speed: float, boundary: str,
                    exponent: float, structural_number: float, terminal_serviceability: float,
-                   as_json: bool, plot_path: str | None, units: str | None) -> None:
-    """``damage`` of a whole vehicle: per wheel, per axle and per axle group."""
-    from pitchroll import damage, multibody
-    from pitchroll.assembly import assemble, load_whole_vehicle
+                   as_json: bool, plot_path: str | None, units: str | None,
+                   payload_factor: float, payload_fraction: float,
+                   payload_body: str | None) -> None:
+    """``damage`` of a whole vehicle: per wheel, per axle and per axle group, at the
+    payload asked for (damage.py, Eq D13) and at the legal load."""
+    from pitchroll import damage
+    from pitchroll.assembly import load_whole_vehicle
 
-    vehicle = assemble(load_whole_vehicle(vehicle_spec))
+    vehicle = load_whole_vehicle(vehicle_spec)
+    damage.payload_body_index(vehicle, payload_body)  # an unknown body: refused before reading
     ctx = click.get_current_context(silent=True)
     footprint = ctx.meta.get("pitchroll.footprint") if ctx is not None else None
     road = read_profile_file(profile, units)
-    result = multibody.analyze(road, vehicle, speed, boundary=boundary, footprint_m=footprint,
-                               histories=True)
-    assessment = damage.assess(result, exponent, structural_number, terminal_serviceability)
+    result = damage.vehicle_scenario(
+        road, vehicle, speed, payload_factor=payload_factor,
+        payload_fraction=payload_fraction, payload_body=payload_body, exponent=exponent,
+        boundary=boundary, footprint_m=footprint, structural_number=structural_number,
+        terminal_serviceability=terminal_serviceability,
+    )
+    assessment = result.loaded
     if plot_path is not None:
         from pitchroll.plots import damage_figure, save_figure
 
-        figure = damage_figure(assessment.spatial, labels=result.labels)
+        figure = damage_figure(assessment.spatial, labels=assessment.result.labels)
         save_figure(figure, plot_path, dpi=120)
     if as_json:
-        emit_json(assessment.to_dict())
-    else:
-        click.echo(assessment.table())
+        emit_json(result.to_dict())
+        return
+    click.echo(assessment.table())
+    if payload_factor != 1.0:
+        legal = result.legal
+        assert legal.equivalency is not None and assessment.equivalency is not None
+        click.echo(
+            f"payload: {100 * payload_fraction:g} % of body '{result.payload_body}' at the "
+            f"legal load, x{payload_factor:g}; weight {legal.result.vehicle.weight_N:.1f} N "
+            f"-> {assessment.result.vehicle.weight_N:.1f} N, axle loads from the static "
+            "equilibrium (Eq D13)")
+        click.echo(
+            f"legal load (payload factor 1): ESAL by axle groups dynamic "
+            f"{legal.equivalency.esal_dynamic:.4f}; this load: {result.esal_ratio:.3f} x legal")

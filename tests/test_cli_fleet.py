@@ -58,7 +58,7 @@ def test_fleet_writes_the_files(profiles: tuple[str, str, str], tmp_path: Path,
     assert sorted(p.name for p in out.iterdir()) == sorted(fleet.OUTPUT_FILES)
     table = pd.read_csv(out / "map.csv")
     assert list(table.columns) == ["x_m", "wheel_path", "mean_load_N", "p95_load_N",
-                                   "aggregate", "amplification"]
+                                   "aggregate", "amplification", "damage_share"]
     ds = xr.open_dataset(out / "map.nc")
     try:
         assert ds["mean_load"].attrs["units"] == "N" and ds["x"].attrs["units"] == "m"

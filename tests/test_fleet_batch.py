@@ -44,8 +44,11 @@ count = 80
 speed_kmh = [70.0]
 """
 N_SECTIONS = 3
-SUMMARY_KEYS = ("worst_5pct_damage_share", "peak_amplification", "peak_at_m",
-                "peak_wheel_path", "mean_amplification", "hotspots")
+#: fleet.csv columns and the summary.json keys they come from (the CSV suffixes units)
+SUMMARY_KEYS = {"worst_5pct_damage_share": "worst_5pct_damage_share",
+                "peak_amplification": "peak_amplification", "peak_at_m": "peak_at",
+                "peak_wheel_path": "peak_wheel_path", "mean_amplification": "mean_amplification",
+                "hotspots": "hotspots"}
 
 
 @pytest.fixture(scope="module")
@@ -100,14 +103,15 @@ def in_process(network: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_each_section_equals_pitchroll_fleet_on_it_alone(
         in_process: Path, alone: dict[str, Path]) -> None:
     table = pd.read_csv(in_process / "fleet.csv", keep_default_na=False)
-    assert list(table.columns) == [*fleet_batch.FLEET_COLUMNS, "warnings"]
+    assert list(table.columns) == [*fleet_batch.FLEET_COLUMNS,
+                                   *fleet_batch.WORST_STRETCH_COLUMNS, "map", "warnings"]
     assert sorted(table["profile"]) == sorted(alone)
     assert (table["warnings"] != "").any()  # these rough sections lift off: said per section
     for _, row in table.iterrows():
         folder = alone[row["profile"]]
         info = json.loads((folder / "summary.json").read_text())
-        for key in SUMMARY_KEYS:
-            assert row[key] == pytest.approx(info[key], rel=1e-9, abs=0), key
+        for column, key in SUMMARY_KEYS.items():
+            assert row[column] == pytest.approx(info[key], rel=1e-9, abs=0), column
         assert row["cases"] == info["cases"] == 5
         assert row["repeatability"] == pytest.approx(
             info["repeatability"]["mean_correlation"], rel=1e-9)
@@ -128,6 +132,49 @@ def test_each_section_equals_pitchroll_fleet_on_it_alone(
             (peak["x_m"], peak["wheel_path"]))
 
 
+def test_each_sections_map_equals_pitchroll_fleet_on_it_alone(
+        in_process: Path, alone: dict[str, Path]) -> None:
+    """The batch writes each section's map folder by `pitchroll fleet`'s writer: the same
+    files, the same numbers, the umask's modes; fleet.csv names the worst stretch."""
+    import xarray as xr
+
+    from pitchroll.export import file_mode
+
+    table = pd.read_csv(in_process / "fleet.csv", keep_default_na=False)
+    for _, row in table.iterrows():
+        folder = alone[row["profile"]]
+        mine = in_process / row["map"]
+        assert row["map"] == fleet_batch.map_folder(row["profile"])
+        assert sorted(p.name for p in mine.iterdir()) == sorted(fleet.OUTPUT_FILES)
+        for name in fleet.OUTPUT_FILES:
+            assert (mine / name).stat().st_mode & 0o777 == file_mode(), name
+        ref_map, my_map = pd.read_csv(folder / "map.csv"), pd.read_csv(mine / "map.csv")
+        assert list(my_map.columns) == ["x_m", "wheel_path", "mean_load_N", "p95_load_N",
+                                        "aggregate", "amplification", "damage_share"]
+        pd.testing.assert_frame_equal(my_map, ref_map, check_exact=False, rtol=1e-12)
+        pd.testing.assert_frame_equal(pd.read_csv(mine / "hotspots.csv"),
+                                      pd.read_csv(folder / "hotspots.csv"),
+                                      check_exact=False, rtol=1e-12)
+        with xr.open_dataset(mine / "map.nc") as a, xr.open_dataset(folder / "map.nc") as b:
+            xr.testing.assert_allclose(a, b, rtol=1e-12)
+        mine_info = json.loads((mine / "summary.json").read_text())
+        ref_info = json.loads((folder / "summary.json").read_text())
+        for key in (*SUMMARY_KEYS.values(), "repeatability", "cases", "worst_stretches"):
+            assert mine_info[key] == ref_info[key], key
+        # the damage share column is each position's share of its path's aggregate
+        for _, path in my_map.groupby("wheel_path"):
+            np.testing.assert_allclose(path["damage_share"],
+                                       path["aggregate"] / path["aggregate"].sum(), rtol=1e-9)
+        # fleet.csv names the worst stretch: rank 1 of the section's hot spots alone
+        top = pd.read_csv(folder / "hotspots.csv").iloc[0]
+        for column, key in fleet_batch.WORST_STRETCH_COLUMNS.items():
+            if key == "top_contributor":
+                assert row[column] == top[key]
+            else:
+                assert float(row[column]) == pytest.approx(float(top[key]), rel=1e-9), column
+        assert row["peak_amplification"] == pytest.approx(top["peak_amplification"], rel=1e-12)
+
+
 def test_worst_stretches_rank_every_sections_hot_spots(
         in_process: Path, alone: dict[str, Path]) -> None:
     stretches = pd.read_csv(in_process / "worst_stretches.csv")
@@ -143,6 +190,7 @@ def test_worst_stretches_rank_every_sections_hot_spots(
         assert list(mine["top_contributor"]) == list(own["top_contributor"])
     assert len(stretches) == total > N_SECTIONS
     assert list(stretches["rank"]) == list(range(1, total + 1))
+    assert all((in_process / m / "hotspots.csv").is_file() for m in stretches["map"])
     assert np.all(np.diff(stretches["peak_amplification"].to_numpy()) <= 0)
     errors = pd.read_csv(in_process / "errors.csv")
     assert [Path(p).name for p in errors["profile"]] == ["broken.csv"]
@@ -167,6 +215,14 @@ def test_rerun_resumes_without_doubling(in_process: Path, network: Path,
     redo = fleet_batch.run_fleet_batch([network / "roads"], params, out)
     assert (redo.n_skipped, redo.n_done) == (N_SECTIONS, 1)
     assert {name: (out / name).read_bytes() for name in before} == before
+    # a map file lost (a disk cleaned by hand): only its section is mapped again
+    folder = out / fleet_batch.map_folder(sections(network)[2])
+    kept = (folder / "map.csv").read_bytes()
+    (folder / "map.nc").unlink()
+    again = fleet_batch.run_fleet_batch([network / "roads"], params, out)
+    assert (again.n_skipped, again.n_done) == (N_SECTIONS, 1)
+    assert (folder / "map.nc").is_file() and (folder / "map.csv").read_bytes() == kept
+    assert {name: (out / name).read_bytes() for name in before} == before
 
 
 def test_local_cluster_gives_the_same_tables(in_process: Path, network: Path,
@@ -180,6 +236,10 @@ def test_local_cluster_gives_the_same_tables(in_process: Path, network: Path,
         mine = pd.read_csv(tmp_path / "out" / name, keep_default_na=False)
         ref = pd.read_csv(in_process / name, keep_default_na=False)
         pd.testing.assert_frame_equal(mine, ref, check_exact=False, rtol=1e-12)
+    for folder in pd.read_csv(in_process / "fleet.csv")["map"]:
+        pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "out" / folder / "map.csv"),
+                                      pd.read_csv(in_process / folder / "map.csv"),
+                                      check_exact=False, rtol=1e-12)
 
 
 def test_parameters_recorded_and_other_runs_refused(in_process: Path, network: Path,
@@ -222,3 +282,30 @@ def test_cli_exponent_without_fleet_refused(network: Path, tmp_path: Path) -> No
                                        "--speed", "60", "--exponent", "3", "--out",
                                        str(tmp_path / "out")])
     assert result.exit_code == 2 and "--exponent applies with --fleet only" in result.output
+
+
+def test_resume_accepts_a_record_with_the_old_suffixed_keys(in_process: Path, network: Path,
+                                                            tmp_path: Path) -> None:
+    """run.json written before the fleet record took the glossary's bare keys
+    (reference_wheel_load_N, spacing_m, speed_kmh) is the same fleet; a changed speed is not."""
+    import shutil
+
+    out = tmp_path / "old"
+    shutil.copytree(in_process, out)
+    record = json.loads((out / "run.json").read_text())
+    old = record["parameters"]["fleet"]
+    old["reference_wheel_load_N"] = old.pop("reference_wheel_load")
+    old.pop("units")
+    for kind in old["types"]:
+        kind["spacing_m"] = kind.pop("spacing")
+        for case in kind["cases"]:
+            case["speed_kmh"] = case.pop("speed")
+            case.pop("speed_m_s")
+    (out / "run.json").write_text(json.dumps(record))
+    params = fleet_batch.FleetBatchParameters(fleet.load_fleet(network / "fleet.toml"))
+    again = fleet_batch.run_fleet_batch([network / "roads"], params, out)
+    assert (again.n_skipped, again.n_done) == (N_SECTIONS + 1, 0)
+    old["types"][0]["cases"][0]["speed_kmh"] += 1.0
+    (out / "run.json").write_text(json.dumps(record))
+    with pytest.raises(OptionError, match=r"other parameters \(fleet"):
+        fleet_batch.run_fleet_batch([network / "roads"], params, out)

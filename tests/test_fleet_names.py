@@ -14,6 +14,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 import pytest
 from click.testing import CliRunner
@@ -159,3 +160,75 @@ def test_contacts_carry_the_glossary_labels(outputs: dict[str, Any]) -> None:
 def test_wim_table_headers_carry_units_in_brackets(outputs: dict[str, Any]) -> None:
     head = next(ln for ln in outputs["wim_table"].splitlines() if ln.startswith("type"))
     assert "mean [%]" in head and "std [%]" in head and "95 % interval [%]" in head
+
+
+# ------------------------------------------------------------ bare keys, units apart
+#: JSON key endings that carry a unit, and the unit each names.
+SUFFIX_UNITS = {"_m_s": "m/s", "_kmh": "km/h", "_m": "m", "_N": "N"}
+
+
+def suffixed_forms() -> dict[str, str]:
+    """The CSV/attribute names of glossary quantities that are not JSON keys themselves
+    (``peak_at_m`` of ``peak_at``, ``x_m`` of ``x``): name -> the key JSON must use."""
+    return {q.column: k for k, q in QUANTITIES.items()
+            if q.column != k and q.column not in QUANTITIES}
+
+
+def every_key(data: Any) -> set[str]:
+    out: set[str] = set()
+    if isinstance(data, dict):
+        for key, value in data.items():
+            out.add(key)
+            out |= every_key(value)
+    elif isinstance(data, list):
+        for value in data:
+            out |= every_key(value)
+    return out
+
+
+def check_block(keys: set[str], units: dict[str, str], where: str) -> None:
+    """Glossary quantities by their bare key with the glossary's unit; every other key that
+    ends in a unit has that unit in `units`."""
+    for key in keys:
+        if key in QUANTITIES:
+            if QUANTITIES[key].unit != "-" or key in units:
+                assert units.get(key) == QUANTITIES[key].unit, (where, key)
+            continue
+        ending = next((e for e in SUFFIX_UNITS if key.endswith(e)), None)
+        if ending is not None:
+            assert units.get(key) == SUFFIX_UNITS[ending], (where, key)
+
+
+def test_json_keys_are_bare_with_units_apart(outputs: dict[str, Any]) -> None:
+    """fleet --json, summary.json and wim --json: no glossary quantity under its CSV name
+    (the suffixed keys of earlier versions are gone: docs/nomenclature.md keeps none of
+    them), every quantity's unit in `units`."""
+    root = outputs["root"]
+    summary = json.loads((root / "map" / "summary.json").read_text())
+    suffixed = suffixed_forms()
+    assert {"peak_at_m", "reference_wheel_load_N", "x_m", "spacing_m", "speed_kmh"} <= set(
+        suffixed)
+    for name, doc in (("fleet --json", outputs["fleet"]), ("summary.json", summary),
+                      ("wim --json", outputs["wim"])):
+        found = every_key(doc) & set(suffixed)
+        assert not found, (name, {k: suffixed[k] for k in found})
+    for road in (outputs["fleet"]["roads"][0], summary):
+        assert road["peak_at"] == pytest.approx(
+            road["worst_stretches"][0]["peak_m"]) if road["worst_stretches"] else True
+        assert road["reference_wheel_load"] == pytest.approx(80.07e3 / 2, rel=1e-3)
+        top = set(road) - {"fleet", "repeatability", "files", "units"}
+        check_block(top | every_key(road["worst_stretches"]), road["units"], "summary")
+        record = road["fleet"]
+        check_block(every_key(record["types"]) | set(record) - {"units", "types"},
+                    record["units"], "fleet record")
+        speeds = [c["speed"] for t in record["types"] for c in t["cases"]]
+        assert speeds == pytest.approx([70.0, 90.0, 80.0])
+        assert [c["speed_m_s"] * 3.6 for t in record["types"] for c in t["cases"]] == \
+            pytest.approx(speeds)
+    wim = outputs["wim"]
+    check_block(set(wim) - {"per_type", "fleet", "units"} | set(wim["stretch"]), wim["units"],
+                "wim")
+    assert wim["units"]["x"] == "m" and len(wim["stretch"]["x"]) == len(
+        wim["stretch"]["gvw_error_mean"])
+    stretch = pd.read_csv(root / "wim.csv")  # the CSV keeps the suffixed column
+    np.testing.assert_allclose(stretch["x_m"], wim["stretch"]["x"])

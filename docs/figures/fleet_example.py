@@ -39,7 +39,7 @@ def main() -> None:
     print(f"profile {path.name}: {road.n_samples} samples at {road.dx_m:g} m; "
           f"{fl.n_cases} cases")
     print(f"worst 5 % share {info['worst_5pct_damage_share']:.3f}; peak amplification "
-          f"{info['peak_amplification']:.2f} at {info['peak_at_m']:.2f} m; mean amplification "
+          f"{info['peak_amplification']:.2f} at {info['peak_at']:.2f} m; mean amplification "
           f"{info['mean_amplification']:.3f}; repeatability "
           f"{info['repeatability']['mean_correlation']:.2f}; {info['hotspots']} hot spots")
     for h in fmap.hotspots[:5]:

@@ -387,26 +387,31 @@ class Fleet:
         return sum(len(e.cases) for e in self.entries)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready description of the fleet (speeds in km/h)."""
+        """JSON-ready description of the fleet, named by the glossary
+        (:mod:`pitchroll.names`): bare keys, their units in ``units`` (``speed`` in km/h as
+        the fleet file gives it, ``speed_m_s`` beside it)."""
         return {
             "name": self.name,
             "source": self.source,
-            "reference_wheel_load_N": self.reference_wheel_load_N,
+            "reference_wheel_load": self.reference_wheel_load_N,
             "weights_per": self.per,
             "types": [
                 {
                     "label": e.label,
                     "model": e.model,
-                    "spacing_m": e.spacing_m,
+                    "spacing": e.spacing_m,
                     "weight": e.weight,
                     "cases": [
-                        {"payload_factor": c.payload_factor, "speed_kmh": c.speed_m_s * 3.6,
-                         "weight": c.weight}
+                        {"payload_factor": c.payload_factor, "speed": c.speed_m_s * 3.6,
+                         "speed_m_s": c.speed_m_s, "weight": c.weight}
                         for c in e.cases
                     ],
                 }
                 for e in self.entries
             ],
+            "units": {k: QUANTITIES[k].unit for k in (
+                "reference_wheel_load", "spacing", "speed", "speed_m_s")} | {
+                "weight": "-", "payload_factor": "-"},
         }
 
 
@@ -1079,6 +1084,9 @@ class FleetMap:
                 "p95_load": (path_x, self.p95_load_N, netcdf_attrs("p95_load")),
                 "aggregate": (path_x, self.aggregate, netcdf_attrs("aggregate")),
                 "amplification": (path_x, self.amplification, netcdf_attrs("amplification")),
+                "damage_share": (path_x, self.damage_share, {
+                    **netcdf_attrs("damage_share"),
+                    "long_name": "share of the wheel path's aggregate at x"}),
                 "static_aggregate": (("wheel_path",), self.static_aggregate,
                                      netcdf_attrs("static_aggregate")),
                 "type_dynamic_load": (("type", *path_x), self.type_dynamic_load_N,
@@ -1098,9 +1106,17 @@ class FleetMap:
             },
         )
 
+    @property
+    def damage_share(self) -> FArray:
+        """Share of its wheel path's damage at each position, A(x) / sum_x A(x) [-]
+        (shape (n_paths, n_x); each path sums to 1)."""
+        total = self.aggregate.sum(axis=1, keepdims=True)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.asarray(self.aggregate / total, dtype=float)
+
     def table(self) -> Any:
         """The map as a long ``pandas.DataFrame``: ``x_m, wheel_path, mean_load_N,
-        p95_load_N, aggregate, amplification``."""
+        p95_load_N, aggregate, amplification, damage_share``."""
         import pandas as pd
 
         from pitchroll.names import QUANTITIES
@@ -1113,6 +1129,7 @@ class FleetMap:
             "p95_load": self.p95_load_N.ravel(),
             "aggregate": self.aggregate.ravel(),
             "amplification": self.amplification.ravel(),
+            "damage_share": self.damage_share.ravel(),
         }  # the glossary's CSV names: x_m, wheel_path, mean_load_N ...
         return pd.DataFrame({QUANTITIES[k].column: v for k, v in columns.items()})
 
@@ -1434,7 +1451,7 @@ def summary(fmap: FleetMap, run: FleetRun | None = None) -> dict[str, Any]:
         "boundary": fmap.boundary,
         "footprint_m": list(fmap.footprint_m),
         "exponent": fmap.exponent,
-        "reference_wheel_load_N": fmap.reference_wheel_load_N,
+        "reference_wheel_load": fmap.reference_wheel_load_N,
         "x_range_m": [float(fmap.x_m[0]), float(fmap.x_m[-1])],
         "dx_m": fmap.dx_m,
         "wheel_paths": list(fmap.wheel_paths),
@@ -1442,7 +1459,7 @@ def summary(fmap: FleetMap, run: FleetRun | None = None) -> dict[str, Any]:
         "worst_5pct_damage_share_per_path": {
             str(p): worst_share(fmap.aggregate[i]) for i, p in enumerate(fmap.wheel_paths)},
         "peak_amplification": float(fmap.amplification[ip, ix]),
-        "peak_at_m": float(fmap.x_m[ix]),
+        "peak_at": float(fmap.x_m[ix]),
         "peak_wheel_path": int(fmap.wheel_paths[ip]),
         "mean_amplification": float(np.mean(fmap.aggregate, axis=1).sum()
                                     / fmap.static_aggregate.sum()),
@@ -1453,12 +1470,17 @@ def summary(fmap: FleetMap, run: FleetRun | None = None) -> dict[str, Any]:
         "repeatability": repeatability(fmap),
         "hotspots": len(fmap.hotspots),
         "worst_stretches": list(fmap.hotspots[:10]),
-        # the glossary's units (docs/nomenclature.md); the aggregate counts standard-wheel
-        # passes (per day when the fleet gives counts per day)
-        "units": {"reference_wheel_load_N": "N", "x_range_m": "m", "peak_at_m": "m",
-                  "dx_m": "m", "footprint_m": "m", **{k: QUANTITIES[k].unit for k in (
-                      "aggregate", "amplification", "worst_5pct_damage_share",
-                      "peak_amplification", "mean_amplification", "repeatability")}},
+        # the glossary's bare keys and units (docs/nomenclature.md; the aggregate counts
+        # standard-wheel passes, per day when the fleet gives counts per day); names that are
+        # not glossary quantities (positions and lengths: x_range_m, the hot spots' start_m
+        # ...) keep their unit suffix, as analyze's window_m does, and are listed here too
+        "units": {**{k: QUANTITIES[k].unit for k in (
+            "reference_wheel_load", "peak_at", "aggregate", "amplification",
+            "worst_5pct_damage_share", "peak_amplification", "mean_amplification",
+            "repeatability", "damage_share", "wheel_path")},
+            **dict.fromkeys(("x_range_m", "dx_m", "footprint_m", "start_m", "end_m",
+                             "length_m", "peak_m"), "m"),
+            "top_contributor_share": "-"},
     }
     if run is not None:
         out["fleet"] = run.fleet.to_dict()
@@ -1577,13 +1599,11 @@ def write_outputs(fmap: FleetMap, info: dict[str, Any], folder: str | Path,
 
 
 # =============================================================================== many roads
-def road_summary(path: str | Path, fleet: Fleet, *, exponent: float = DEFAULT_EXPONENT,
-                 boundary: str = "closed", footprint_m: float | None = None,
-                 out_dir: str | Path | None = None, reading: dict[str, Any] | None = None,
-                 workers: int | None = None) -> dict[str, Any]:
-    """Read one road, map the fleet on it and reduce it to its summary (with every hot spot).
-
-    Runs wherever it is called: in this process or on a Dask worker (:func:`network`).
+def road_map(path: str | Path, fleet: Fleet, *, exponent: float = DEFAULT_EXPONENT,
+             boundary: str = "closed", footprint_m: float | None = None,
+             reading: dict[str, Any] | None = None,
+             workers: int | None = None) -> tuple[RoadProfile, FleetMap, dict[str, Any]]:
+    """Read one road and map the fleet on it: what ``pitchroll fleet`` computes for a road.
 
     Parameters
     ----------
@@ -1595,8 +1615,6 @@ def road_summary(path: str | Path, fleet: Fleet, *, exponent: float = DEFAULT_EX
     boundary : {"closed", "lead-in", "periodic"}
     footprint_m : float, optional
         Tire footprint [m].
-    out_dir : str or Path, optional
-        Also write the road's files there (:func:`write_outputs`).
     reading : dict, optional
         Keywords of :func:`pitchroll.io.read_conditioned` (units, spikes, start_m, ...).
     workers : int, optional
@@ -1604,15 +1622,42 @@ def road_summary(path: str | Path, fleet: Fleet, *, exponent: float = DEFAULT_EX
 
     Returns
     -------
-    dict
-        :func:`summary` plus ``all_hotspots`` (every stretch, ranked).
+    road : RoadProfile
+        As read and conditioned.
+    fmap : FleetMap
+    info : dict
+        :func:`summary` (with the fleet, the cases and the warnings).
     """
     from pitchroll.io import read_conditioned
 
     road = read_conditioned(path, **(reading or {}))
     run = run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_m, workers=workers)
     fmap = fleet_map(run, exponent)
-    info = summary(fmap, run)
+    return road, fmap, summary(fmap, run)
+
+
+def road_summary(path: str | Path, fleet: Fleet, *, exponent: float = DEFAULT_EXPONENT,
+                 boundary: str = "closed", footprint_m: float | None = None,
+                 out_dir: str | Path | None = None, reading: dict[str, Any] | None = None,
+                 workers: int | None = None) -> dict[str, Any]:
+    """Read one road, map the fleet on it and reduce it to its summary (with every hot spot).
+
+    Runs wherever it is called: in this process or on a Dask worker (:func:`network`).
+
+    Parameters
+    ----------
+    path, fleet, exponent, boundary, footprint_m, reading, workers
+        As :func:`road_map`.
+    out_dir : str or Path, optional
+        Also write the road's files there (:func:`write_outputs`).
+
+    Returns
+    -------
+    dict
+        :func:`summary` plus ``all_hotspots`` (every stretch, ranked).
+    """
+    road, fmap, info = road_map(path, fleet, exponent=exponent, boundary=boundary,
+                                footprint_m=footprint_m, reading=reading, workers=workers)
     if out_dir is not None:
         info["files"] = write_outputs(fmap, info, out_dir, road)
     info["all_hotspots"] = list(fmap.hotspots)
@@ -1741,7 +1786,7 @@ def report_section(roads: Sequence[tuple[str, RoadProfile]], fleet: Fleet, folde
         rep = info["repeatability"]["mean_correlation"]
         rows.append("<tr>" + "".join(f"<td>{escape(str(c))}</td>" for c in (
             name, info["cases"], f"{100 * info['worst_5pct_damage_share']:.1f}",
-            f"{info['peak_amplification']:.3g}", f"{info['peak_at_m']:.2f}",
+            f"{info['peak_amplification']:.3g}", f"{info['peak_at']:.2f}",
             info["peak_wheel_path"], f"{info['mean_amplification']:.3f}", info["hotspots"],
             "-" if rep is None else f"{rep:.2f}")) + "</tr>")
         for h in fmap.hotspots[:5]:

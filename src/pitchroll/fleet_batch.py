@@ -28,20 +28,38 @@ units as suffixes, none for dimensionless quantities):
 ``hotspots``                   stretches in the top 1 % of the amplification [-]
 ``repeatability``              mean correlation between the types' load patterns [-] (empty
                                with one type)
+``worst_stretch_*``            the section's worst stretch (rank 1 of its hot spots; empty
+                               when it has none): ``_wheel_path``, ``_start_m``, ``_end_m``,
+                               ``_length_m``, ``_peak_m`` [m], ``_damage_share`` (of its
+                               wheel path's damage) [-], ``_top_contributor``
+``map``                        the section's map folder, relative to OUTDIR
 ``warnings``                   the section's one-line warnings (lift-off ...), joined by ``"; "``
 =============================  =============================================================
+
+``maps/<stem>-<hash>/``, one folder per section: what ``pitchroll fleet SECTION`` writes
+(``map.csv``, ``map.nc``, ``hotspots.csv``, ``map.png``, ``summary.json``), by the same
+writer (:func:`pitchroll.fleet.write_outputs`: the glossary's names, each file atomic,
+the umask's modes). ``<hash>`` is the first 8 hex digits of the SHA-1 of the section's
+resolved path (:func:`map_folder`), so that sections of one name in different folders do
+not meet and a section keeps its folder from run to run. The maps travel back with the
+task's outcome and are written by this process before the section's part: a section
+whose part is recorded has its maps, and one whose map folder has lost a file is mapped
+again on the next run (:meth:`FleetOutputFolder.read_parts`).
 
 ``worst_stretches.csv``: the hot spots of every section in one table ranked by peak
 amplification (:func:`pitchroll.fleet.worst_stretches`: ``rank, profile, rank_in_profile,
 wheel_path, start_m, end_m, length_m, peak_m, peak_amplification, mean_amplification,
-damage_share, top_contributor, top_contributor_share``): thousands of kilometres reduced to
-one ranked list. ``errors.csv``: ``profile, error``, as in every batch.
+damage_share, top_contributor, top_contributor_share``, and ``map``): thousands of
+kilometres reduced to one ranked list. ``errors.csv``: ``profile, error``, as in every
+batch.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
+import os
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -65,6 +83,9 @@ FLEET_UNITS = {
     "x_start_m": "m", "x_end_m": "m", "cases": "-", "worst_5pct_damage_share": "-",
     "peak_amplification": "-", "peak_at_m": "m", "peak_wheel_path": "-",
     "mean_amplification": "-", "hotspots": "-", "repeatability": "-",
+    "worst_stretch_wheel_path": "-", "worst_stretch_start_m": "m", "worst_stretch_end_m": "m",
+    "worst_stretch_length_m": "m", "worst_stretch_peak_m": "m",
+    "worst_stretch_damage_share": "-",
 }
 #: Sections per task: one section is a whole fleet's solutions (0.1-10 s), far above the
 #: scheduler's cost per task.
@@ -77,6 +98,16 @@ DEFAULT_SECTIONS_PER_TASK = 1
 IN_PROCESS_MAX_SECTIONS = 4
 #: The table files a fleet batch consolidates.
 OUTPUT_FILES = ("fleet.csv", "worst_stretches.csv", "errors.csv")
+#: The folder of OUTDIR that holds one map folder per section.
+MAPS_DIR = "maps"
+#: Columns of ``fleet.csv`` taken from the section's worst stretch (rank 1 hot spot), with
+#: the hot spot's key each comes from.
+WORST_STRETCH_COLUMNS = {
+    "worst_stretch_wheel_path": "wheel_path", "worst_stretch_start_m": "start_m",
+    "worst_stretch_end_m": "end_m", "worst_stretch_length_m": "length_m",
+    "worst_stretch_peak_m": "peak_m", "worst_stretch_damage_share": "damage_share",
+    "worst_stretch_top_contributor": "top_contributor",
+}
 
 
 @dataclass(frozen=True)
@@ -162,16 +193,25 @@ class FleetBatchParameters:
 
 
 def _fleet_key(record: dict[str, Any]) -> Any:
-    """The part of a fleet's record that decides the numbers (names, source left out)."""
+    """The part of a fleet's record that decides the numbers (names, source, units left
+    out). Records written before the fleet JSON took the glossary's bare keys
+    (``reference_wheel_load_N``, ``spacing_m``, ``speed_kmh``) read the same."""
     types = []
     for kind in record.get("types") or []:
-        if not isinstance(kind, dict):
+        if not isinstance(kind, dict) or not isinstance(kind.get("cases", []), list):
             return None
         vehicle = kind.get("vehicle")
         vehicle = {k: v for k, v in vehicle.items() if k != "name"} if isinstance(
             vehicle, dict) else vehicle
-        types.append({**{k: v for k, v in kind.items() if k != "label"}, "vehicle": vehicle})
-    return {"reference_wheel_load_N": record.get("reference_wheel_load_N"),
+        cases = [{"payload_factor": c.get("payload_factor"),
+                  "speed": c.get("speed", c.get("speed_kmh")), "weight": c.get("weight")}
+                 if isinstance(c, dict) else None for c in kind.get("cases", [])]
+        rest = {k: v for k, v in kind.items()
+                if k not in ("label", "cases", "vehicle", "spacing", "spacing_m")}
+        types.append({**rest, "spacing": kind.get("spacing", kind.get("spacing_m")),
+                      "cases": cases, "vehicle": vehicle})
+    return {"reference_wheel_load": record.get("reference_wheel_load",
+                                               record.get("reference_wheel_load_N")),
             "weights_per": record.get("weights_per"), "types": types}
 
 
@@ -188,23 +228,51 @@ def _threads() -> int | None:
     return max(1, int(getattr(worker, "nthreads", 1) or 1))
 
 
-def section_row(path: str | Path, params: FleetBatchParameters) -> dict[str, Any]:
-    """One section's row: :func:`pitchroll.fleet.road_summary` (what ``pitchroll fleet``
-    computes on the section alone) reduced to :data:`FLEET_COLUMNS`, with its hot spots
-    (``stretches``) and its warnings (``warnings``).
+def map_folder(path: str | Path) -> str:
+    """The map folder of section `path`, relative to OUTDIR: ``maps/<stem>-<hash>``, the
+    hash the first 8 hex digits of the SHA-1 of its resolved path (stable from run to run,
+    distinct for sections of one name in different folders)."""
+    resolved = os.fsencode(Path(path).resolve())
+    digest = hashlib.sha1(resolved, usedforsecurity=False).hexdigest()[:8]
+    return f"{MAPS_DIR}/{Path(path).stem or 'section'}-{digest}"
+
+
+def section_map(path: str | Path, params: FleetBatchParameters) -> tuple[dict[str, Any], Any]:
+    """One section's row and its map: :func:`pitchroll.fleet.road_map` (what ``pitchroll
+    fleet`` computes on the section alone); the row holds :data:`FLEET_COLUMNS`, its hot
+    spots (``stretches``), its warnings (``warnings``) and its map folder (``map``).
+
+    Returns
+    -------
+    row : dict
+    written : (FleetMap, dict, RoadProfile)
+        What :func:`pitchroll.fleet.write_outputs` writes into the map folder.
 
     Raises
     ------
     PitchrollError
         The file cannot be read or the fleet not mapped on it.
     """
-    from pitchroll.fleet import road_summary
+    from pitchroll.fleet import road_map
 
     with warnings.catch_warnings(record=True) as said:  # recorded in the row instead
         warnings.simplefilter("always")
-        info = road_summary(path, params.fleet, exponent=params.exponent,
-                            boundary=params.boundary, footprint_m=params.footprint_m,
-                            reading=params.reading, workers=_threads())
+        road, fmap, info = road_map(path, params.fleet, exponent=params.exponent,
+                                    boundary=params.boundary, footprint_m=params.footprint_m,
+                                    reading=params.reading, workers=_threads())
+    info["all_hotspots"] = list(fmap.hotspots)
+    row = _row(path, info, [str(w.message) for w in said])
+    row["map"] = map_folder(path)
+    info.pop("all_hotspots")
+    return row, (fmap, info, road)
+
+
+def section_row(path: str | Path, params: FleetBatchParameters) -> dict[str, Any]:
+    """One section's row (:func:`section_map` without the map)."""
+    return section_map(path, params)[0]
+
+
+def _row(path: str | Path, info: dict[str, Any], said: Sequence[str]) -> dict[str, Any]:
     mean_correlation = info["repeatability"]["mean_correlation"]
     return {
         "profile": str(path),
@@ -213,14 +281,14 @@ def section_row(path: str | Path, params: FleetBatchParameters) -> dict[str, Any
         "cases": int(info["cases"]),
         "worst_5pct_damage_share": float(info["worst_5pct_damage_share"]),
         "peak_amplification": float(info["peak_amplification"]),
-        "peak_at_m": float(info["peak_at_m"]),
+        "peak_at_m": float(info["peak_at"]),
         "peak_wheel_path": int(info["peak_wheel_path"]),
         "mean_amplification": float(info["mean_amplification"]),
         "hotspots": int(info["hotspots"]),
         "repeatability": math.nan if mean_correlation is None else float(mean_correlation),
         "stretches": list(info["all_hotspots"]),
         # what `pitchroll fleet` prints (the lift-off of the cases summed in one line)
-        "warnings": list(dict.fromkeys(" ".join(str(w.message).split()) for w in said)),
+        "warnings": list(dict.fromkeys(" ".join(w.split()) for w in said)),
     }
 
 
@@ -230,26 +298,62 @@ def run_sections(paths: Sequence[str], params: FleetBatchParameters) -> dict[str
     Returns
     -------
     dict
-        ``files``, ``results`` (rows of :func:`section_row`), ``errors`` (as
-        :func:`pitchroll.batch.run_task`).
+        ``files``, ``results`` (rows of :func:`section_map`), ``errors`` (as
+        :func:`pitchroll.batch.run_task`) and ``maps``: per row's map folder, what
+        :meth:`FleetOutputFolder.write_part` writes there before it records the part.
     """
     results: list[dict[str, Any]] = []
     errors: list[dict[str, Any]] = []
+    maps: dict[str, Any] = {}
     for path in paths:
         try:
-            results.append(section_row(path, params))
+            row, written = section_map(path, params)
         except Exception as exc:  # noqa: BLE001 - every per-section failure becomes a row
             errors.append({"profile": str(path), "error": batch.error_text(exc)})
-    return {"files": list(paths), "results": results, "errors": errors}
+            continue
+        results.append(row)
+        maps[row["map"]] = written
+    return {"files": list(paths), "results": results, "errors": errors, "maps": maps}
 
 
 # ------------------------------------------------------------------------- the output
 class FleetOutputFolder(batch.OutputFolder):
     """OUTDIR of a fleet batch: :class:`pitchroll.batch.OutputFolder` with the sections'
-    rows and tables (``fleet.csv``, ``worst_stretches.csv``, ``errors.csv``)."""
+    rows and tables (``fleet.csv``, ``worst_stretches.csv``, ``errors.csv``) and their maps
+    (``maps/``)."""
 
     numeric_columns = FLEET_COLUMNS[1:]
     units = FLEET_UNITS
+
+    def write_part(self, outcome: dict[str, Any]) -> Path:
+        """Write the task's section maps (:func:`pitchroll.fleet.write_outputs`, the
+        writer of ``pitchroll fleet``), then record its part: a recorded section has its
+        maps."""
+        from pitchroll.fleet import write_outputs
+
+        maps = outcome.pop("maps", None) or {}
+        if maps:
+            (self.path / MAPS_DIR).mkdir(exist_ok=True)
+        for folder, (fmap, info, road) in maps.items():
+            write_outputs(fmap, info, self.path / folder, road)
+        return super().write_part(outcome)
+
+    def _has_map(self, row: dict[str, Any]) -> bool:
+        from pitchroll.fleet import OUTPUT_FILES as MAP_FILES
+
+        folder = row.get("map")
+        if not isinstance(folder, str) or Path(folder).is_absolute() or ".." in Path(
+                folder).parts:
+            return False
+        return all((self.path / folder / name).is_file() for name in MAP_FILES)
+
+    def read_parts(self) -> tuple[dict[str, list[dict[str, Any]]], dict[str, dict[str, Any]]]:
+        """The latest outcome per section (:func:`pitchroll.batch.read_parts`), less the
+        sections whose map folder is missing a file (or that a version without maps
+        recorded): those are mapped again."""
+        results, errors = super().read_parts()
+        return {f: rows for f, rows in results.items()
+                if all(self._has_map(r) for r in rows)}, errors
 
     def consolidate(self) -> tuple[int, int]:
         """Write the tables from the parts, each atomically.
@@ -267,6 +371,7 @@ class FleetOutputFolder(batch.OutputFolder):
         results, errors = self.read_parts()
         rows: list[dict[str, Any]] = []
         summaries: list[dict[str, Any]] = []
+        folders: dict[str, str] = {}
         for f in sorted(results):
             for row in results[f]:
                 stretches, said = row.get("stretches"), row.get("warnings", [])
@@ -278,18 +383,25 @@ class FleetOutputFolder(batch.OutputFolder):
                         "stretches and warnings (not a fleet batch part); move it out to "
                         "map the section again")
                 name = shown(row["profile"])
+                worst = stretches[0] if stretches else {}
                 rows.append({**{c: row[c] for c in FLEET_COLUMNS}, "profile": name,
-                             "warnings": "; ".join(str(w) for w in said)})
+                             **{c: worst.get(k) for c, k in WORST_STRETCH_COLUMNS.items()},
+                             "map": row["map"], "warnings": "; ".join(str(w) for w in said)})
                 summaries.append({"profile": name, "all_hotspots": stretches})
-        table = pd.DataFrame(rows, columns=[*FLEET_COLUMNS, "warnings"])
-        table = table.astype({"cases": "int64", "peak_wheel_path": "int64", "hotspots": "int64"})
+                folders[name] = row["map"]
+        table = pd.DataFrame(rows, columns=[*FLEET_COLUMNS, *WORST_STRETCH_COLUMNS, "map",
+                                            "warnings"])
+        table = table.astype({"cases": "int64", "peak_wheel_path": "int64", "hotspots": "int64",
+                              "worst_stretch_wheel_path": "Int64"})
         table = table.rename(columns={c: column_name(c, u) for c, u in FLEET_UNITS.items()})
+        ranked = worst_stretches(summaries)
+        ranked["map"] = ranked["profile"].map(folders)
         err = pd.DataFrame([errors[f] | {"profile": shown(f)} for f in sorted(errors)],
                            columns=list(batch.ERROR_COLUMNS))
         with atomic_path(self.path / "fleet.csv") as tmp:
             table.to_csv(tmp, index=False, float_format="%.10g")
         with atomic_path(self.path / "worst_stretches.csv") as tmp:
-            worst_stretches(summaries).to_csv(tmp, index=False, float_format="%.10g")
+            ranked.to_csv(tmp, index=False, float_format="%.10g")
         with atomic_path(self.path / "errors.csv") as tmp:
             err.to_csv(tmp, index=False)
         return len(results), len(errors)
@@ -324,5 +436,6 @@ def run_fleet_batch(inputs: Sequence[str | Path], params: FleetBatchParameters,
                            task=run_sections, folder=FleetOutputFolder, **options)
 
 
-__all__ = ["FLEET_COLUMNS", "FLEET_UNITS", "FleetBatchParameters", "FleetOutputFolder",
-           "run_fleet_batch", "run_sections", "section_row"]
+__all__ = ["FLEET_COLUMNS", "FLEET_UNITS", "MAPS_DIR", "WORST_STRETCH_COLUMNS",
+           "FleetBatchParameters", "FleetOutputFolder", "map_folder", "run_fleet_batch",
+           "run_sections", "section_map", "section_row"]

@@ -147,15 +147,20 @@ class WimAssessment:
             "best_gvw_error_rms": float(rms[ib]),
             "at_gvw_error_rms": self.per_type["fleet"]["gvw_error"]["rms"],
             "stretch": {
-                "x_m": self.stretch_x_m.tolist(),
+                "x": self.stretch_x_m.tolist(),
                 "gvw_error_mean": self.stretch_gvw_mean.tolist(),
                 "gvw_error_std": self.stretch_gvw_std.tolist(),
                 "axle_ratio_std": self.stretch_axle_std.tolist(),
             },
-            # the glossary's units (docs/nomenclature.md): errors are fractions of the
-            # static (group) weight, ratios of the static axle load
+            # the glossary's bare keys and units (docs/nomenclature.md): errors are
+            # fractions of the static (group) weight, ratios of the static axle load; the
+            # chainages that are not glossary quantities keep their suffix (listed too)
             "units": {"at_m": "m", "best_at_m": "m", **{
-                k: QUANTITIES[k].unit for k in ("axle_ratio", "gvw_error", "group_error")}},
+                k: QUANTITIES[k].unit for k in ("x", "axle_ratio", "gvw_error",
+                                                "group_error")},
+                **dict.fromkeys(("gvw_error_mean", "gvw_error_std", "gvw_error_rms",
+                                 "axle_ratio_std", "best_gvw_error_rms", "at_gvw_error_rms"),
+                                "-")},
         }
 
     def table(self) -> str:

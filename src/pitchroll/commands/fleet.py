@@ -133,7 +133,7 @@ def _say(summaries: list[dict[str, Any]]) -> None:
         click.echo(
             f"{info['profile']}: the worst 5 % of the road carries "
             f"{100 * info['worst_5pct_damage_share']:.1f} % of the damage; peak amplification "
-            f"{info['peak_amplification']:.3g} at {info['peak_at_m']:.2f} m (wheel path "
+            f"{info['peak_amplification']:.3g} at {info['peak_at']:.2f} m (wheel path "
             f"{info['peak_wheel_path']}); {info['hotspots']} hot spots"
             + (f"; repeatability between types {rep:.2f}" if rep is not None else "")
             + f"; written to {Path(info['files']['map.csv']).parent}"

@@ -86,7 +86,7 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
             f"{summary.elapsed_s:.1f} s) in {summary.outdir}{where}; fleet "
             f"{params.fleet.name} ({params.fleet.n_cases} cases), exponent "
             f"{params.exponent:g}, boundary {boundary}; fleet.csv per section, "
-            "worst_stretches.csv ranked",
+            f"worst_stretches.csv ranked, each section's map in {fleet_batch.MAPS_DIR}/",
             err=True,
         )
         worst = _worst(summary.outdir)

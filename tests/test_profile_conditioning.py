@@ -162,7 +162,7 @@ def test_remove_spikes_clean_profile_untouched() -> None:
     prof = rough_profile()
     clean = prof.remove_spikes()  # no warning: filterwarnings = error would fail the test
     np.testing.assert_array_equal(clean.elevation_m, prof.elevation_m)
-    assert clean.history[-1].startswith("spike check found none (threshold 6 robust sigma")
+    assert clean.history[-1].startswith("spike check found none (detector: runs up to 2 ")
 
 
 def test_remove_spikes_flat_profile_single_spike() -> None:
@@ -185,18 +185,18 @@ def test_remove_spikes_bad_options() -> None:
 
 
 def test_three_sample_median_matches_scipy() -> None:
-    """find_spikes' numpy median of three equals scipy.ndimage.median_filter (nearest)."""
+    """A one-sample spike's height (rule 1) is its residual from scipy's 3-sample median:
+    on a straight line (nothing else sharp nearby), a spike is flagged exactly when that
+    residual reaches min_height_m; an end sample is never flagged (nothing beyond it)."""
     from scipy.ndimage import median_filter
 
-    rng = np.random.default_rng(4)
-    z = rng.normal(size=(2, 500)) * 1e-3
-    z[0, 100] += 0.05
-    z[1, 0] -= 0.04  # at the edge: "nearest" padding makes the median the sample itself
-    road = RoadProfile(z, dx_m=0.1)
-    masks = road.find_spikes(10.0, window_samples=3, min_height_m=0.01)
-    for zi, mask in zip(z, masks, strict=True):
-        residual = zi - median_filter(zi, size=3, mode="nearest")
-        sigma = 1.4826 * np.median(np.abs(residual - np.median(residual)))
-        np.testing.assert_array_equal(mask, np.abs(residual) > max(10.0 * sigma, 0.01))
-    # an end sample cannot be told from a step with a 3-sample median: not flagged
-    assert masks[0, 100] and not masks[1, 0] and masks.sum() == 1
+    x = np.arange(400) * 0.1
+    for slope, spike in [(0.0, 0.0031), (0.0, 0.0029), (0.004, 0.0033), (0.004, 0.0036),
+                         (-0.01, -0.0045), (-0.01, -0.0035)]:
+        z = 1.0 + slope * x
+        z[200] += spike
+        z[0] += 0.05  # at the edge: a step as far as the detector can tell
+        residual = z - median_filter(z, size=3, mode="nearest")
+        mask = RoadProfile(z, dx_m=0.1).find_spikes(min_height_m=0.003)[0]
+        assert mask[200] == (abs(residual[200]) >= 0.003), (slope, spike)
+        assert mask.sum() == int(mask[200])

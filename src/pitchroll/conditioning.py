@@ -9,8 +9,10 @@ conditioned:
   lead-in and run-out of a test-course file) are found and *stated*, never dropped: the
   one rule for every command is that pitchroll leaves out only what the user asks it to
   leave out, and the note names the ``--start/--end`` that would;
-* :func:`spikes`: isolated one-sample spikes (:data:`pitchroll.profile.GLITCH_DETECTOR`)
-  kept with a warning (the default of every command), removed, or kept unchecked.
+* :func:`spikes`: profiler glitches, runs of one or two samples out of line with both
+  neighbours and isolated in space (:data:`pitchroll.profile.GLITCH_DETECTOR`, the rule in
+  :meth:`pitchroll.profile.RoadProfile.remove_spikes`), kept with a warning (the default
+  of every command), removed, or kept unchecked.
 """
 
 from __future__ import annotations
@@ -133,7 +135,7 @@ def spikes(profile: RoadProfile, rule: str = DEFAULT_SPIKES) -> tuple[RoadProfil
             cleaned = profile.remove_spikes(**GLITCH_DETECTOR)  # type: ignore[arg-type]
         step = cleaned.history[-1]
         return cleaned, (None if step.startswith("spike check found none") else
-                         f"{profile.source}: {step.split(' (threshold')[0]}")
+                         f"{profile.source}: {step.split(' (detector:')[0]}")
     found = profile.spike_report(**GLITCH_DETECTOR)
     if found is None:
         return profile.with_tracks(profile.elevation_m, "spike check found none"), None

@@ -29,14 +29,18 @@ MIN_DX_M = 1e-5
 MAX_DX_M = 100.0
 #: Largest plausible station or profile length [m] (wrong units or garbage beyond).
 MAX_ABS_DISTANCE_M = 1e8
-#: A conservative spike detector for profiler glitches (see :meth:`RoadProfile.find_spikes`):
-#: single samples (3-sample median) standing out by 10 robust standard deviations and at
-#: least 10 mm. On the michalsorel profile it finds exactly the 17 and 22 mm one-sample
-#: spikes at 479.0 and 1021.0 m, and nothing on synthetic ISO 8608 roads of classes A-D.
+#: The spike detector every command uses (see :meth:`RoadProfile.remove_spikes` for the
+#: rule and its reasons): runs of one or two samples out of line with both neighbours,
+#: whose neighbours do not follow them, at least 3 mm high and 6 times sharper than
+#: anything else within 32 samples. It finds exactly the 17 and 22 mm one-sample spikes
+#: of the michalsorel profile (at 479.0 and 1021.0 m) and nothing on the Chrono/KRC RMS
+#: courses, the Belgian block or synthetic ISO 8608 roads of classes A-H.
 GLITCH_DETECTOR: dict[str, float | int] = {
-    "threshold": 10.0,
-    "window_samples": 3,
-    "min_height_m": 0.01,
+    "threshold": 6.0,
+    "window_samples": 5,
+    "min_height_m": 0.003,
+    "isolation_samples": 32,
+    "flank_ratio": 0.5,
 }
 #: Default longest run of missing samples bridged by interpolation [samples].
 DEFAULT_MAX_GAP_SAMPLES = 5
@@ -439,11 +443,13 @@ class RoadProfile:
         self,
         threshold: float = 6.0,
         *,
-        window_samples: int = 7,
-        min_height_m: float = 1e-3,
+        window_samples: int = 5,
+        min_height_m: float = 3e-3,
+        isolation_samples: int = 32,
+        flank_ratio: float = 0.5,
     ) -> NDArray[np.bool_]:
-        """Where the isolated spikes are, per track (see :meth:`remove_spikes` for the
-        detector and its parameters).
+        """Where the isolated spikes (profiler glitches) are, per track (see
+        :meth:`remove_spikes` for the rule, its parameters and its reasons).
 
         Returns
         -------
@@ -451,7 +457,8 @@ class RoadProfile:
         """
         if not (np.isfinite(threshold) and threshold > 0):
             raise ProfileError(f"{self.source}: spike threshold must be > 0, got {threshold!r}")
-        if window_samples < 3 or window_samples % 2 == 0:
+        if (not isinstance(window_samples, (int, np.integer)) or window_samples < 3
+                or window_samples % 2 == 0):
             raise ProfileError(
                 f"{self.source}: spike window must be an odd number of samples >= 3, "
                 f"got {window_samples!r}"
@@ -460,29 +467,21 @@ class RoadProfile:
             raise ProfileError(
                 f"{self.source}: spike min_height_m must be >= 0 m, got {min_height_m!r}"
             )
+        if not isinstance(isolation_samples, (int, np.integer)) or isolation_samples < 3:
+            raise ProfileError(
+                f"{self.source}: spike isolation_samples must be an integer >= 3, "
+                f"got {isolation_samples!r}"
+            )
+        if not (np.isfinite(flank_ratio) and 0 < flank_ratio <= 1):
+            raise ProfileError(
+                f"{self.source}: spike flank_ratio must lie in (0, 1], got {flank_ratio!r}"
+            )
         masks = np.zeros(self.elevation_m.shape, dtype=bool)
         for i, zi in enumerate(self.elevation_m):
-            if window_samples == 3:  # the median of three, without importing scipy.ndimage
-                # in place: at most three track-length arrays at a time
-                median = np.empty_like(zi)  # the sample before (the first repeated) ...
-                median[0], median[1:] = zi[0], zi[:-1]
-                after = np.empty_like(zi)  # ... and after (the last repeated)
-                after[:-1], after[-1] = zi[1:], zi[-1]
-                low = np.minimum(median, zi)
-                np.maximum(median, zi, out=median)
-                np.minimum(median, after, out=median)
-                del after
-                np.maximum(low, median, out=median)  # max(min(a, z), min(max(a, z), c))
-                del low
-            else:
-                from scipy.ndimage import median_filter
-
-                median = median_filter(zi, size=window_samples, mode="nearest")
-            residual = np.subtract(zi, median, out=median)
-            deviation = np.abs(residual - np.median(residual))
-            sigma = 1.4826 * float(np.median(deviation, overwrite_input=True))
-            del deviation
-            masks[i] = np.abs(residual) > max(threshold * sigma, min_height_m)
+            _glitch_mask(zi, masks[i], threshold=float(threshold),
+                         widest=(int(window_samples) - 1) // 2,
+                         min_height_m=float(min_height_m),
+                         isolation=int(isolation_samples), flank_ratio=float(flank_ratio))
             if masks[i].sum() > zi.size // 2:
                 raise ProfileError(
                     f"{self.source}: track {self.track_names[i]}: {int(masks[i].sum())} of "
@@ -492,7 +491,8 @@ class RoadProfile:
 
     def spike_report(self, **detector: Any) -> str | None:
         """A one-line description of the spikes found (None if there are none), for
-        warnings; the profile is not changed."""
+        warnings; the profile is not changed. `detector`: the keywords of
+        :meth:`find_spikes`."""
         masks = self.find_spikes(**detector)
         parts = [
             f"track {self.track_names[i]} at {_stations(self.distance_m[m])} m"
@@ -507,28 +507,80 @@ class RoadProfile:
         self,
         threshold: float = 6.0,
         *,
-        window_samples: int = 7,
-        min_height_m: float = 1e-3,
+        window_samples: int = 5,
+        min_height_m: float = 3e-3,
+        isolation_samples: int = 32,
+        flank_ratio: float = 0.5,
     ) -> RoadProfile:
-        """Detect isolated spikes and replace them by linear interpolation, with a warning.
+        """Detect isolated spikes (profiler glitches) and replace them by linear
+        interpolation, with a warning.
 
-        The detector: the residual ``r = z - median_filter(z, window_samples)`` of each
-        track; its robust spread ``sigma = 1.4826 * median(|r - median(r)|)``; a sample is
-        a spike when ``|r| > max(threshold * sigma, min_height_m)``. Spikes are replaced by
-        linear interpolation between the nearest samples that are not spikes, and a
-        :class:`~pitchroll.errors.PitchrollWarning` names their stations. A median window
-        of ``w`` samples catches spikes up to ``(w - 1) // 2`` samples wide; wider
-        features are taken to be road. `min_height_m` keeps a smooth (or partly flat)
-        profile, whose sigma is tiny, from having its texture flagged.
+        A profiler glitch (a dropout, a laser hitting a stone or a reflection) is a
+        sample or two out of line with the road on both sides, with nothing comparable
+        around it; a real bump, joint or pothole has width, and sharp real features come
+        with others near them. The rule, per track, for every run of ``k`` consecutive
+        samples ``i .. i+k-1`` (``k = 1 .. (window_samples - 1) // 2``):
+
+        1. *Out of line with both neighbours*: every sample of the run stands above both
+           flanking samples ``z[i-1]`` and ``z[i+k]`` (or every one below both), by the
+           height ``h`` (the smallest such margin; for ``k = 1`` this is the residual
+           from the 3-sample median).
+        2. *The neighbours do not follow it*: on the straight line (chord) through the
+           samples one further out, ``z[i-2]`` and ``z[i+k+1]``, the run deviates by
+           ``d`` in its own direction and each flank by at most ``flank_ratio * d``. A
+           bump with width, or any smooth crest (a parabola gives 0.69), has its flanks
+           part of the way up; a glitch's flanks lie on the road.
+        3. *Isolated in space*: ``h > threshold * s``, where ``s`` is the largest
+           mid-point residual ``|z[j] - (z[j-1] + z[j+1]) / 2|`` (the sharpness of the
+           road at ``j``) of the samples within `isolation_samples` of the run, the run's
+           own and its flanks' excepted. Nothing else nearby may come within
+           ``1 / threshold`` of the glitch's sharpness.
+        4. ``h >= min_height_m``: below it a "glitch" is at the level of profiler
+           resolution, and on a flat stretch (``s = 0``) rule 3 alone would take any
+           step-out.
+
+        Why the maximum and not a robust spread: on the measured Chrono/KRC RMS
+        courses sharp features stand in otherwise smooth stretches, so a (global or
+        running) median-based sigma is small there and 1-2 sample real features stand
+        10-100 robust sigma out (62 false spikes on the 1 in course with the earlier
+        global-sigma detector; 17-101 per course with a running median sigma). Their
+        neighbourhoods hold other features, though: none of their candidates exceeds
+        5.1 times the sharpest other sample within 32, while the michalsorel profile's
+        two glitches exceed it 16 and 23 times. On a Gaussian (ISO 8608) road the
+        maximum of 60 mid-point residuals is about 2.5 of their standard deviations
+        ``sigma_r``, so the rule finds glitches above about ``15 sigma_r``; the ideal
+        detector for Gaussian texture could go to about ``8 sigma_r`` but would flag the
+        RMS courses (``docs/guide/reading-profiles.md`` and ``benchmarks/eval_spikes.py``
+        give the measured rates). A slope (grade) test cannot tell the two apart: the
+        RMS courses' features rise 35 % in one 50 mm sample, the michalsorel glitches
+        7-9 % per 0.25 m sample. The first two and the last two samples (more for wider
+        runs) are not checked: they lack the samples on both sides the rules need.
+        Runs closer than `isolation_samples` to another glitch of similar size hide
+        each other.
+
+        Flagged samples are replaced by linear interpolation between the nearest samples
+        that are not flagged, and a :class:`~pitchroll.errors.PitchrollWarning` names
+        their stations. The work is done in blocks of samples: besides the profile and
+        its copy, the detector holds one boolean mask per track and blocks of
+        :data:`SPIKE_BLOCK_SAMPLES`.
 
         Parameters
         ----------
         threshold : float
-            Spike threshold in robust standard deviations of the residual [-] [default 6].
+            How many times sharper than anything within `isolation_samples` a run must
+            be [-] [default 6].
         window_samples : int
-            Length of the running median, odd, >= 3 [samples] [default 7].
+            Odd, >= 3 [samples] [default 5]: runs up to ``(window_samples - 1) // 2``
+            samples wide are checked (5: one- and two-sample glitches); wider features
+            are taken to be road.
         min_height_m : float
-            Smallest residual counted as a spike whatever sigma is [m] [default 0.001].
+            Smallest height ``h`` counted as a spike [m] [default 0.003].
+        isolation_samples : int
+            Reach of the isolation test on each side of the run [samples], >= 3
+            [default 32].
+        flank_ratio : float
+            Largest deviation of a flank from the chord, as a share of the run's, in
+            (0, 1] [-] [default 0.5].
 
         Returns
         -------
@@ -537,7 +589,8 @@ class RoadProfile:
         x = self.distance_m
         z = self.elevation_m.copy()
         masks = self.find_spikes(threshold, window_samples=window_samples,
-                                 min_height_m=min_height_m)
+                                 min_height_m=min_height_m,
+                                 isolation_samples=isolation_samples, flank_ratio=flank_ratio)
         found: list[str] = []
         total = 0
         for i, (zi, spikes) in enumerate(zip(z, masks, strict=True)):
@@ -548,8 +601,10 @@ class RoadProfile:
             found.append(f"track {self.track_names[i]} at {_stations(x[spikes])} m")
             total += int(spikes.sum())
         settings = (
-            f"threshold {threshold:g} robust sigma, {window_samples}-sample median, "
-            f"min height {min_height_m:g} m"
+            f"detector: runs up to {(window_samples - 1) // 2} sample(s) out of line with "
+            f"both neighbours, flanks within {flank_ratio:g} of the run, {threshold:g}x "
+            f"sharper than anything within {isolation_samples} samples, min height "
+            f"{min_height_m:g} m"
         )
         if found:
             message = f"replaced {total} spike sample(s) by interpolation: " + "; ".join(found)
@@ -558,6 +613,75 @@ class RoadProfile:
         else:
             step = f"spike check found none ({settings})"
         return self._derived(z, step)
+
+
+#: Samples per block of the spike detector (:func:`_glitch_mask`): its temporaries are a
+#: few arrays of this length, whatever the track's.
+SPIKE_BLOCK_SAMPLES = 1 << 16
+
+
+def _glitch_mask(
+    z: NDArray[np.float64],
+    out: NDArray[np.bool_],
+    *,
+    threshold: float,
+    widest: int,
+    min_height_m: float,
+    isolation: int,
+    flank_ratio: float,
+) -> None:
+    """Set `out` (bool, like `z`) True at the samples of the isolated runs of 1..`widest`
+    samples that :meth:`RoadProfile.remove_spikes` describes; blockwise."""
+    n = z.size
+    pad = isolation + widest + 2  # every sample a run's tests read, either side
+    for start in range(0, n, SPIKE_BLOCK_SAMPLES):
+        lo = max(0, start - pad)
+        hi = min(n, start + SPIKE_BLOCK_SAMPLES + pad)
+        seg = z[lo:hi]  # a view
+        m = seg.size
+        for k in range(1, widest + 1):
+            # run starts i (in seg) owned by this block, with z[i-2] and z[i+k+1] inside
+            first = max(start, 2) - lo
+            last = min(start + SPIKE_BLOCK_SAMPLES, n - k - 1) - lo  # exclusive
+            if last <= first:
+                continue
+            runs = np.lib.stride_tricks.sliding_window_view(seg, k)[first:last]
+            left = seg[first - 1:last - 1]
+            right = seg[first + k:last + k]
+            # 1. height above (below) both flanks
+            up = runs.min(axis=1) - np.maximum(left, right)
+            down = np.minimum(left, right) - runs.max(axis=1)
+            height = np.maximum(up, down)
+            cand = np.flatnonzero(height >= max(min_height_m, np.finfo(float).tiny))
+            if cand.size == 0:
+                continue
+            i = cand + first
+            h = height[cand]
+            sign = np.where(up[cand] >= down[cand], 1.0, -1.0)
+            del runs, up, down, height, cand
+            # 2. flanks against the chord through z[i-2] and z[i+k+1]
+            outer = seg[i - 2]
+            step = (seg[i + k + 1] - outer) / (k + 3)
+            flank = np.maximum(sign * (seg[i - 1] - outer - step),
+                               sign * (seg[i + k] - outer - step * (k + 2)))
+            dev = np.full(i.size, np.inf)
+            for j in range(k):
+                np.minimum(dev, sign * (seg[i + j] - outer - step * (2 + j)), out=dev)
+            keep = (dev > 0) & (flank <= flank_ratio * dev)
+            i, h = i[keep], h[keep]
+            if i.size == 0:
+                continue
+            # 3. isolation: the sharpest mid-point residual nearby, flanks and run excepted
+            offsets = np.r_[np.arange(-isolation, -1), np.arange(k + 1, k + isolation + 1)]
+            sharpest = np.empty(i.size)
+            for c in range(0, i.size, 4096):
+                near = i[c:c + 4096, None] + offsets
+                np.clip(near, 1, m - 2, out=near)  # at the track's ends: the samples there
+                r = seg[near] - 0.5 * (seg[near - 1] + seg[near + 1])
+                sharpest[c:c + 4096] = np.abs(r).max(axis=1)
+            glitch = i[h > threshold * sharpest] + lo
+            for j in range(k):
+                out[glitch + j] = True
 
 
 def _frozen_float64(z: Any) -> bool:

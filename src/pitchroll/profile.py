@@ -645,12 +645,17 @@ def _glitch_mask(
             last = min(start + SPIKE_BLOCK_SAMPLES, n - k - 1) - lo  # exclusive
             if last <= first:
                 continue
-            runs = np.lib.stride_tricks.sliding_window_view(seg, k)[first:last]
+            low = seg[first:last].copy()  # the run's lowest and highest sample
+            high = low.copy()
+            for j in range(1, k):
+                np.minimum(low, seg[first + j:last + j], out=low)
+                np.maximum(high, seg[first + j:last + j], out=high)
             left = seg[first - 1:last - 1]
             right = seg[first + k:last + k]
             # 1. height above (below) both flanks
-            up = runs.min(axis=1) - np.maximum(left, right)
-            down = np.minimum(left, right) - runs.max(axis=1)
+            up = low - np.maximum(left, right)
+            down = np.minimum(left, right) - high
+            del low, high
             height = np.maximum(up, down)
             cand = np.flatnonzero(height >= max(min_height_m, np.finfo(float).tiny))
             if cand.size == 0:
@@ -658,7 +663,7 @@ def _glitch_mask(
             i = cand + first
             h = height[cand]
             sign = np.where(up[cand] >= down[cand], 1.0, -1.0)
-            del runs, up, down, height, cand
+            del up, down, height, cand
             # 2. flanks against the chord through z[i-2] and z[i+k+1]
             outer = seg[i - 2]
             step = (seg[i + k + 1] - outer) / (k + 3)

@@ -410,9 +410,9 @@ def profile_options(func: F) -> F:
         show_default=True,
         expose_value=False,
         callback=_remember_spikes,
-        help="Isolated one-sample spikes of 10 mm and 10 robust sigma or more (profiler "
-        "glitches): warn and keep them, remove them (interpolated, recorded in the "
-        "result), or keep them silently.",
+        help="Profiler glitches (runs of 1-2 samples out of line with both neighbours, "
+        ">= 3 mm and 6x sharper than anything within 32 samples): warn and keep them, "
+        "remove them (interpolated, recorded in the result), or keep them silently.",
     )(func)
     func = click.option(
         "--units",

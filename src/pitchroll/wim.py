@@ -14,9 +14,12 @@ the upper spacing of a tandem axle in 23 CFR 658.5; 2 axles are a tandem, 3 a tr
 bicycle model's two contacts are two axles (each standing for both wheels of its axle, so
 its ratios are those of the axle). Over the fleet (weights: counts x payload
 and speed weights) each quantity's weighted mean, standard deviation and 95 % interval
-(2.5 and 97.5 % weighted percentiles, inverted CDF) are given per vehicle type and for the
-fleet; along X +- :data:`WIM_HALF_WIDTH_M` the fleet's GVW error mean and standard deviation
-at every position, and the position with the smallest root mean square GVW error
+(2.5 and 97.5 % weighted percentiles, inverted CDF), the root mean square error and the
+95th percentile of the error's size (the tolerance 95 % of the weighings meet: the sense of
+ASTM E1318's tolerances and COST 323's accuracy intervals, symmetric about zero; an axle's
+error is its ratio less 1) are given per vehicle type and for the fleet [ASTM1318]_; along
+X +- :data:`WIM_HALF_WIDTH_M` the fleet's GVW error mean and standard deviation at every
+position, and the position with the smallest root mean square GVW error
 (sqrt(mean^2 + std^2)): where the scale would be best placed.
 
 Limits. This predicts the dynamic-load part of the WIM error only: the part the road's
@@ -29,6 +32,9 @@ deviation 0): identical vehicles load the scale identically (spatial repeatabili
 
 References
 ----------
+.. [ASTM1318] ASTM E1318-09, "Standard Specification for Highway Weigh-In-Motion (WIM)
+   Systems with User Requirements and Test Methods" (2009): tolerances for 95 %
+   probability of conformity.
 .. [COST323] B. Jacob, E. O'Brien, S. Jehaes (eds.), "Weigh-in-Motion of Road
    Vehicles: Final Report of the COST 323 Action", LCPC, Paris (2002).
 .. [Cole1992] D. J. Cole and D. Cebon, "Spatial repeatability of dynamic tyre forces
@@ -91,16 +97,36 @@ def axle_groups(offsets_m: Sequence[float], spacing_m: float = GROUP_SPACING_M) 
     return groups
 
 
-def _stats(values: FArray, weights: FArray) -> dict[str, float]:
-    """Weighted mean, standard deviation, root mean square and the 2.5, 5, 50, 95 and 97.5 %
-    points (inverted CDF) of `values`."""
+def _stats(values: FArray, weights: FArray, reference: float = 0.0) -> dict[str, float]:
+    """Weighted statistics of `values` (inverted-CDF percentiles).
+
+    Parameters
+    ----------
+    values : ndarray
+        Errors (fractions) or ratios [-].
+    weights : ndarray
+        Passages [-], >= 0 with a positive sum.
+    reference : float
+        The value without error [-]: 0 for an error, 1 for a ratio of the static load.
+
+    Returns
+    -------
+    dict
+        ``mean``, ``std`` and the ``p2_5``, ``p5``, ``p50``, ``p95``, ``p97_5`` points of
+        `values`; ``rms``, the root mean square of the error e = value - reference,
+        sqrt((mean - reference)^2 + std^2); ``p95_abs``, the 95th percentile of |e|: the
+        tolerance 95 % of the weighings meet, the sense in which ASTM E1318 states its
+        tolerances and COST 323 its accuracy intervals (symmetric about zero, not about the
+        mean).
+    """
     w = weights / weights.sum()
     mean = float(w @ values)
     std = float(np.sqrt(max(w @ (values - mean) ** 2, 0.0)))
-    out = {"mean": mean, "std": std, "rms": float(np.sqrt(mean**2 + std**2))}
+    out = {"mean": mean, "std": std, "rms": float(np.hypot(mean - reference, std))}
     for name, q in (("p2_5", 0.025), ("p5", 0.05), ("p50", 0.5), ("p95", 0.95),
                     ("p97_5", 0.975)):
         out[name] = float(weighted_quantile(values[:, None], w, q)[0])
+    out["p95_abs"] = float(weighted_quantile(np.abs(values - reference)[:, None], w, 0.95)[0])
     return out
 
 
@@ -115,8 +141,9 @@ class WimAssessment:
     per_type : dict
         For each type and ``"fleet"``: ``weight``, ``axle_ratio``, ``gvw_error`` and
         ``group_error`` (``tandem``/``tridem`` when the type has them), each with ``mean``,
-        ``std``, ``rms`` and the ``p2_5``, ``p5``, ``p50``, ``p95``, ``p97_5`` points [-]
-        (errors as fractions: 0.05 = 5 %).
+        ``std``, the ``p2_5``, ``p5``, ``p50``, ``p95``, ``p97_5`` points, ``rms`` (of the
+        error: the ratio less 1 for ``axle_ratio``) and ``p95_abs`` (95th percentile of the
+        error's size) [-] (errors as fractions: 0.05 = 5 %).
     stretch_x_m : ndarray
         Positions X +- half width [m].
     stretch_gvw_mean, stretch_gvw_std, stretch_axle_std : ndarray
@@ -167,7 +194,7 @@ class WimAssessment:
         """A readable summary (errors in %)."""
         lines = [f"WIM site at {self.at_m:.2f} m on {self.source}", f"note: {WIM_NOTE}", "",
                  f"{'type':<28} {'error of':<20} {'mean [%]':>8} {'std [%]':>8} "
-                 f"{'95 % interval [%]':>18}"]
+                 f"{'95 % interval [%]':>18} {'95 % within +- [%]':>18}"]
         for name, block in self.per_type.items():
             for key in ("axle_ratio", "gvw_error", *sorted(block.get("group_error", {}))):
                 s = block["group_error"][key] if key not in ("axle_ratio", "gvw_error") \
@@ -178,7 +205,8 @@ class WimAssessment:
                 lines.append(
                     f"{name[:28]:<28} {label[:20]:<20} {100 * (s['mean'] - shift):>8.2f} "
                     f"{100 * s['std']:>8.2f} "
-                    f"{100 * (s['p2_5'] - shift):>8.2f} .. {100 * (s['p97_5'] - shift):>6.2f}")
+                    f"{100 * (s['p2_5'] - shift):>8.2f} .. {100 * (s['p97_5'] - shift):>6.2f} "
+                    f"{100 * s['p95_abs']:>18.2f}")
         d = self.to_dict()
         lines += ["", f"within +-{(self.stretch_x_m[-1] - self.stretch_x_m[0]) / 2:.0f} m: "
                   f"best place {self.best_at_m:.2f} m (rms GVW error "
@@ -250,7 +278,7 @@ def wim_assessment(run: FleetRun, at_m: float,
         w = np.array([s["weight"] for s in members])
         block: dict[str, Any] = {
             "weight": float(w.sum()),
-            "axle_ratio": _stats(ratios, r_w),
+            "axle_ratio": _stats(ratios, r_w, reference=1.0),
             "gvw_error": _stats(np.array([s["gvw_error"][j] for s in members]), w),
             "group_error": {},
         }

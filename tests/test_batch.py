@@ -432,8 +432,19 @@ def test_reading_options_reach_the_workers(tmp_path: Path) -> None:
     plain = batch.run_task([str(src)], params().__class__(p.vehicle, "quarter", p.speed_m_s))
     assert plain["results"][0]["dlc"] != pytest.approx(ref.dlc[0], rel=1e-6)
     assert p.differences(batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s).to_dict())
-    with pytest.raises(OptionError, match="keep or remove"):
-        batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="warn")
+    with pytest.raises(OptionError, match="warn, keep, remove"):
+        batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="drop")
+    # warn (the default of every command) is recorded as warn; it gives keep's numbers, so a
+    # resume may switch between the two, but not to or from remove
+    warn = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s)
+    keep = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="keep")
+    assert warn.spikes == "warn" and warn.to_dict()["spikes"] == "warn"
+    assert batch.run_task([str(src)], warn)["results"] == batch.run_task([str(src)], keep)[
+        "results"]
+    assert not warn.differences(keep.to_dict()) and not keep.differences(warn.to_dict())
+    remove = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="remove")
+    assert remove.differences(warn.to_dict()) == ["spikes 'warn' there, 'remove' now"]
+    assert keep.differences(remove.to_dict()) == ["spikes 'remove' there, 'keep' now"]
 
 
 # ------------------------------------------------------------ hostile or lost servers

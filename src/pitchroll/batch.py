@@ -76,6 +76,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
+from pitchroll.conditioning import DEFAULT_SPIKES
 from pitchroll.errors import OptionError, PitchrollError
 from pitchroll.export import atomic_path, check_name, file_mode, shown
 from pitchroll.vehicle import Vehicle
@@ -105,6 +106,9 @@ RESULT_UNITS = {
     "footprint_m": "m", "bandwidth_hz": "Hz", "band_limited": "-",
 }
 ERROR_COLUMNS = ("profile", "error")
+#: The spike rules a batch takes (``--spikes``), and those that give the same numbers.
+SPIKE_RULES = ("warn", "keep", "remove")
+_SAME_NUMBERS = {"warn", "keep"}
 RUN_FILE = "run.json"
 PARTS_DIR = "parts"
 _FORMAT = "pitchroll-batch"
@@ -145,8 +149,12 @@ class BatchParameters:
         Elevation units of text profiles (see :func:`pitchroll.io.read_conditioned`).
     crg_offsets_m : (float, float), optional
         Wheel-track positions on OpenCRG surfaces [m].
-    spikes : {"keep", "remove"}
-        Isolated one-sample spikes kept or replaced by interpolation.
+    spikes : {"warn", "keep", "remove"}
+        The spike rule asked for (``--spikes``, default
+        :data:`pitchroll.conditioning.DEFAULT_SPIKES`), recorded in run.json as given:
+        ``warn`` checks and keeps the spikes (the workers have no terminal to warn on, so
+        its numbers are those of ``keep``, which does not check); ``remove`` replaces them
+        by interpolation.
     envelope_m : float, optional
         Tire-envelopment moving average applied before the analysis [m].
     start_m, end_m : float, optional
@@ -163,7 +171,7 @@ class BatchParameters:
     boundary: str = "closed"
     units: str | None = None
     crg_offsets_m: tuple[float, float] | None = None
-    spikes: str = "keep"
+    spikes: str = DEFAULT_SPIKES
     envelope_m: float | None = None
     start_m: float | None = None
     end_m: float | None = None
@@ -187,8 +195,9 @@ class BatchParameters:
         if self.solver not in ("spectral", "nonlinear"):
             raise OptionError(
                 f"batch solver must be spectral or nonlinear, got {self.solver!r}")
-        if self.spikes not in ("keep", "remove"):
-            raise OptionError(f"batch spikes must be keep or remove, got {self.spikes!r}")
+        if self.spikes not in SPIKE_RULES:
+            raise OptionError(f"batch spikes must be {', '.join(SPIKE_RULES)}, got "
+                              f"{self.spikes!r}")
 
     @property
     def contact_labels(self) -> tuple[str, ...]:
@@ -219,7 +228,9 @@ class BatchParameters:
         }
 
     def differences(self, recorded: dict[str, Any]) -> list[str]:
-        """What differs from parameters recorded by :meth:`to_dict` (vehicle name ignored)."""
+        """What differs from parameters recorded by :meth:`to_dict`. Ignored, as they do not
+        change a number: the vehicle's name, and ``warn`` against ``keep`` (the spike check
+        only reports; run.json keeps the rule of the run that made the folder)."""
         if "fleet" in recorded:  # pitchroll.fleet_batch's record
             return ["a fleet batch there (--fleet), a single-vehicle batch now"]
         mine = self.to_dict()
@@ -235,6 +246,8 @@ class BatchParameters:
         for key, default in (("units", None), ("crg_offsets_m", None), ("spikes", "keep"),
                              ("envelope_m", None), ("start_m", None), ("end_m", None),
                              ("solver", "spectral")):
+            if key == "spikes" and {mine[key], recorded.get(key, default)} <= _SAME_NUMBERS:
+                continue
             if mine[key] != recorded.get(key, default):  # older run.json: the defaults
                 out.append(f"{key} {recorded.get(key, default)!r} there, {mine[key]!r} now")
         for key, unit, scale in (("speed_m_s", "km/h", 3.6), ("spacing_m", "m", 1.0)):

@@ -332,6 +332,9 @@ DEFAULT_SPIKE_RULE = DEFAULT_SPIKES
 SPIKE_DETECTOR: dict[str, Any] = dict(GLITCH_DETECTOR)
 
 def _remember_spikes(ctx: click.Context, param: click.Parameter, value: str) -> str:
+    """Keep ``--spikes`` exactly as asked; commands read it back through
+    :func:`profile_reading` only, so what they apply and record is the rule asked for
+    (tests/test_spike_record.py)."""
     ctx.meta["pitchroll.spikes"] = value
     return value
 

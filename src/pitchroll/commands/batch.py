@@ -11,6 +11,7 @@ from pitchroll.commands._common import (
     handle_errors,
     load_vehicle_with_overrides,
     profile_options,
+    profile_reading,
     quiet_option,
     resolve_spacing,
     show_progress,
@@ -114,16 +115,9 @@ def command(
         spacing = resolve_spacing(model, spacing)
         vehicle = load_vehicle_with_overrides(vehicle_spec)
     timeout = batch.check_timeout(timeout_s)
-    params = batch.BatchParameters(
-        vehicle, model, speed, spacing, boundary,
-        units=units,
-        crg_offsets_m=meta.get("pitchroll.crg_offsets"),
-        # workers have no terminal to warn on: "warn" keeps the spikes, as "keep" does
-        spikes="remove" if meta.get("pitchroll.spikes") == "remove" else "keep",
-        start_m=meta.get("pitchroll.start"),
-        end_m=meta.get("pitchroll.end"),
-        solver=solver,
-    )
+    # the reading options as every command takes them (--spikes recorded as asked)
+    params = batch.BatchParameters(vehicle, model, speed, spacing, boundary, units=units,
+                                   solver=solver, **profile_reading())
     done = 0
 
     def count(summary: batch.BatchSummary) -> None:

@@ -136,27 +136,62 @@ def pad_samples(vehicles: Sequence[AssembledVehicle], speed_m_s: float, dx_m: fl
     return int(math.ceil((dist + x_max + bnd.RAMP_M) / dx_m)) + 4
 
 
-def wheel_spectra(road: RoadSpectrum, vehicle: AssembledVehicle, footprint_m: Array) -> CArray:
-    """Road spectrum under each wheel: ``Z_t exp(-i kappa x_w) sinc(kappa L_w / 2)`` [m]."""
-    kappa = road.kappa_rad_per_m
-    out = np.empty((vehicle.n_wheels, kappa.size), dtype=complex)
-    keys = [(float(vehicle.wheel_x_m[w]), float(footprint_m[w]))
-            for w in range(vehicle.n_wheels)]
-    for a in range(0, kappa.size, FREQUENCY_BLOCK):  # in cache-sized blocks
-        sl = slice(a, a + FREQUENCY_BLOCK)
-        k = kappa[sl]
+class _WheelInputs:
+    """The road spectrum under each wheel (:func:`wheel_spectra`), block by block.
+
+    The delay factor ``exp(-i kappa x)`` of a block starting at bin a is
+    ``exp(-i kappa_a x) exp(-i j dkappa x)``, j = 0, 1, ...: one table per distinct wheel
+    position, set up once, and one complex product per block instead of a complex
+    exponential per bin (the same values to rounding: both phases are correctly rounded
+    products of the same factors).
+    """
+
+    def __init__(self, road: RoadSpectrum, vehicle: AssembledVehicle, footprint_m: Array,
+                 block: int = FREQUENCY_BLOCK) -> None:
+        self.road = road
+        self.tracks = [t - 1 for t in vehicle.wheel_track]
+        self.keys = [(float(vehicle.wheel_x_m[w]), float(footprint_m[w]))
+                     for w in range(vehicle.n_wheels)]
+        kappa = road.kappa_rad_per_m
+        dk = kappa[1] - kappa[0] if kappa.size > 1 else 0.0
+        j = np.arange(min(block, kappa.size))
+        self.tables = {x: np.exp(-1j * (dk * x) * j) for x, _ in self.keys if x}
+
+    def block(self, sl: slice, order: Sequence[int] | NDArray[np.int_] | None = None
+              ) -> CArray:
+        """Wheel inputs (n_wheels, f) [m] for the bins `sl` (at most the table's length),
+        wheel ``order[i]`` in row i (default: the wheels' order)."""
+        k = self.road.kappa_rad_per_m[sl]
+        a = sl.start or 0
         factors: dict[tuple[float, float], CArray] = {}  # delay times footprint, per (x, L)
         sincs: dict[float, Array] = {}
-        for w, key in enumerate(keys):
+        out = np.empty((len(self.keys), k.size), dtype=complex)
+        for i, w in enumerate(range(len(self.keys)) if order is None else order):
+            key = self.keys[w]
             if key not in factors:
-                factor = np.exp(-1j * (k * key[0])) if key[0] else np.ones(k.size, complex)
-                if key[1] > 0:
-                    if key[1] not in sincs:
-                        sincs[key[1]] = footprint_factor(k, key[1])
-                    factor *= sincs[key[1]]
+                x, length = key
+                if x:
+                    factor = self.tables[x][: k.size] * np.exp(
+                        -1j * (self.road.kappa_rad_per_m[a] * x))
+                else:
+                    factor = np.ones(k.size, complex)
+                if length > 0:
+                    if length not in sincs:
+                        sincs[length] = footprint_factor(k, length)
+                    factor *= sincs[length]
                 factors[key] = factor
-            np.multiply(road.spectra[vehicle.wheel_track[w] - 1, sl], factors[key],
-                        out=out[w, sl])
+            np.multiply(self.road.spectra[self.tracks[w], sl], factors[key], out=out[i])
+        return out
+
+
+def wheel_spectra(road: RoadSpectrum, vehicle: AssembledVehicle, footprint_m: Array) -> CArray:
+    """Road spectrum under each wheel: ``Z_t exp(-i kappa x_w) sinc(kappa L_w / 2)`` [m]."""
+    inputs = _WheelInputs(road, vehicle, footprint_m)
+    size = road.kappa_rad_per_m.size
+    out = np.empty((vehicle.n_wheels, size), dtype=complex)
+    for a in range(0, size, FREQUENCY_BLOCK):  # in cache-sized blocks
+        sl = slice(a, min(size, a + FREQUENCY_BLOCK))
+        out[:, sl] = inputs.block(sl)
     return out
 
 
@@ -176,9 +211,11 @@ def solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> CA
 
     Gaussian elimination without pivoting on the upper triangle (``entries[i][j]``, j >= i,
     arrays of shape (..., F); None for a structural zero), the natural order of the core's
-    coordinates; a frequency whose pivot falls below :data:`PIVOT_FLOOR` of its diagonal
-    is solved again with partial pivoting (``numpy.linalg.solve``), so the result is that
-    of a pivoting solver everywhere.
+    coordinates; a frequency where a pivot that the elimination changed falls below
+    :data:`PIVOT_FLOOR` of its diagonal (``|p|^2 < floor^2 |d|^2``), or whose solution is
+    not finite, is solved again with partial pivoting (``numpy.linalg.solve``), so the
+    result is that of a pivoting solver everywhere. (A pivot the elimination leaves alone
+    is its own diagonal: nothing to compare.)
 
     Returns
     -------
@@ -188,35 +225,49 @@ def solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> CA
         return _solve_symmetric(entries, rhs)
 
 
+def _magnitude2(x: CArray) -> Array:
+    """``|x|^2`` [-] elementwise, without the square root of ``abs``."""
+    out = np.square(x.real)
+    out += np.square(x.imag)
+    return out
+
+
+def _entry(e: CArray | None) -> CArray:
+    assert e is not None
+    return e
+
+
 def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> CArray:
     n = len(rhs)
     a = [[entries[i][j] if j >= i else None for j in range(n)] for i in range(n)]
     original = [list(row) for row in a]  # the updates below make new arrays: no copies
     r = list(rhs)
     bad = np.zeros(rhs[0].shape, dtype=bool)
-    inverse: list[CArray] = []
+    changed = [False] * n  # diagonal entries the elimination has updated
+    inverse: list[CArray | None] = [None] * n
     for k in range(n):
         pivot = a[k][k]
-        diag = original[k][k]
-        assert pivot is not None and diag is not None
-        # a small pivot (or NaN) sends its frequency to the pivoting solver
-        bad |= ~(np.abs(pivot) >= PIVOT_FLOOR * np.abs(diag))
+        assert pivot is not None
+        if changed[k]:  # a small pivot (or NaN) sends its frequency to the pivoting solver
+            diag = original[k][k]
+            assert diag is not None
+            bad |= ~(_magnitude2(pivot) >= PIVOT_FLOOR**2 * _magnitude2(diag))
+        couples = [i for i in range(k + 1, n) if a[k][i] is not None]
+        if not couples:
+            continue
         inv = 1.0 / pivot
-        inverse.append(inv)
-        for i in range(k + 1, n):
+        inverse[k] = inv
+        for i in couples:
             aki = a[k][i]
-            if aki is None:
-                continue
+            assert aki is not None
             f = aki * inv
             for j in range(i, n):
                 akj = a[k][j]
                 if akj is None:
                     continue
                 aij = a[i][j]
-                if aij is None:
-                    a[i][j] = -f * akj
-                else:
-                    a[i][j] = aij - f * akj
+                a[i][j] = -(f * akj) if aij is None else aij - f * akj
+                changed[j] |= i == j
             r[i] = r[i] - f * r[k]
     x: list[CArray] = [np.empty(0, dtype=complex)] * n
     for i in range(n - 1, -1, -1):
@@ -225,8 +276,10 @@ def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> C
             aij = a[i][j]
             if aij is not None:
                 acc = acc - aij * x[j]
-        x[i] = acc * inverse[i]
+        inv_i = inverse[i]
+        x[i] = acc * inv_i if inv_i is not None else acc / _entry(a[i][i])
     out = np.stack(x)
+    bad |= ~np.isfinite(out).all(axis=0)
     idx = np.nonzero(bad)
     if idx[0].size:
         zero = np.zeros(idx[0].size, dtype=complex)
@@ -239,6 +292,135 @@ def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> C
         where: tuple[Any, ...] = (slice(None), *idx)
         out[where] = np.linalg.solve(full, b[..., None])[..., 0].T
     return out
+
+
+class _Core:
+    """The fast exact solve's structure for parameter sets of one structure (module
+    docstring), set up once and applied to blocks of frequencies by :meth:`block`.
+
+    The tires are handled in "slots": the suspended wheels grouped by their "kind" (a
+    distinct set of suspension and tire values: the two sides of an axle, the axles of a
+    group usually share one), then the wheels riding on beams grouped by tire values, so
+    that each kind's coefficients are computed once and applied to all its wheels at
+    once. ``order[s]`` is the wheel in slot s.
+    """
+
+    def __init__(self, vehicles: Sequence[AssembledVehicle]) -> None:
+        first = vehicles[0]
+        self.P = P = len(vehicles)
+        self.nc = nc = first.n_core
+        self.nw = first.n_wheels
+        cw = list(first.corner_wheels)
+        dw = list(first.direct_wheels)
+
+        def stack(name: str) -> Array:
+            return np.stack([getattr(v, name) for v in vehicles])
+
+        ks, cs = stack("corner_stiffness_N_m"), stack("corner_damping_Ns_m")
+        mu = stack("corner_mass_kg")
+        kt, ct = stack("tire_stiffness_N_m"), stack("tire_damping_Ns_m")
+        kinds: dict[bytes, list[int]] = {}  # kind -> its corners j (wheel cw[j])
+        for j, w in enumerate(cw):
+            key = np.stack([ks[:, j], cs[:, j], mu[:, j], kt[:, w], ct[:, w]]).tobytes()
+            kinds.setdefault(key, []).append(j)
+        direct: dict[bytes, list[int]] = {}
+        for j, w in enumerate(dw):
+            direct.setdefault(np.stack([kt[:, w], ct[:, w]]).tobytes(), []).append(j)
+        corners = [j for js in kinds.values() for j in js]
+        beams = [j for js in direct.values() for j in js]
+        self.order = np.array([cw[j] for j in corners] + [dw[j] for j in beams], dtype=int)
+        self.n_corner = len(corners)
+        self.spans: list[tuple[int, int]] = []  # slots of each kind, corners then beams
+        for js in (*kinds.values(), *direct.values()):
+            start = self.spans[-1][1] if self.spans else 0
+            self.spans.append((start, start + len(js)))
+        first_j = [js[0] for js in kinds.values()]
+        # kind parameters, (P, n_kinds, 1) each
+        self.k_s, self.c_s, self.m_u = (x[:, first_j, None] for x in (ks, cs, mu))
+        wheel_of = [cw[j] for j in first_j]
+        self.k_t, self.c_t = kt[:, wheel_of, None], ct[:, wheel_of, None]
+        beam_of = [dw[js[0]] for js in direct.values()]
+        self.k_b, self.c_b = kt[:, beam_of, None], ct[:, beam_of, None]
+        self.n_kinds = len(kinds)
+        rows = np.concatenate([stack("corner_rows")[:, corners],
+                               stack("direct_rows")[:, beams]], axis=1)  # (P, nt, nc)
+        # D_ij = K0_ij + i w C0_ij - w^2 M0_ij + sum_kinds coef_k sum_{t of kind k} R_ti R_tj:
+        # one real product with the upper-triangle weights W (P, n_pairs, 3 + n_kinds) of
+        # the structurally nonzero pairs (a left-right symmetric vehicle's bounce-roll
+        # weights cancel exactly)
+        iu, ju = np.triu_indices(nc)
+        W = np.zeros((P, iu.size, 3 + len(self.spans)))
+        W[:, :, 0] = stack("core_K")[:, iu, ju]
+        W[:, :, 1] = stack("core_C")[:, iu, ju]
+        W[:, :, 2] = stack("core_M")[:, iu, ju]
+        products = rows[:, :, iu] * rows[:, :, ju]  # (P, nt, n_pairs)
+        for k, (a, b) in enumerate(self.spans):
+            W[:, :, 3 + k] = products[:, a:b].sum(axis=1)
+        structural = np.flatnonzero(np.any(W != 0.0, axis=(0, 2)))
+        self.W = np.ascontiguousarray(W[:, structural])
+        self.pairs = [(int(iu[m]), int(ju[m])) for m in structural]
+        self.rows = np.ascontiguousarray(rows)
+        self.rows_t = np.ascontiguousarray(np.swapaxes(rows, 1, 2))
+
+    def block(self, omega: Array, z: CArray, stroke: bool = True
+              ) -> tuple[CArray, CArray, CArray | None]:
+        """Forces (P, n_wheels, f) [N], core coordinates (P, n_core, f) and suspension
+        strokes (P, n_wheels, f) [m] (0 on beams; None unless `stroke`), wheels in slot
+        order, for the frequencies `omega` (f,) [rad/s] and the wheel inputs `z`
+        (1 or P, n_wheels, f) [m] in slot order."""
+        P, nc, nw = self.P, self.nc, self.nw
+        n_f = omega.size
+        nk = self.n_kinds
+        iw = 1j * omega
+        w2 = omega * omega
+        coef = np.empty((P, 3 + len(self.spans), n_f), dtype=complex)
+        coef[:, 0] = 1.0
+        coef[:, 1] = iw
+        coef[:, 2] = -w2
+        # corner of kind k (s = k_s + i w c_s, t = k_t + i w c_t, d = s + t - w^2 m): core
+        # term e = s (t - w^2 m) / d, load g Z with g = s t / d; after the solve the
+        # unsprung mass u = (t Z + s p) / d, the force F = t (Z - u), the stroke p - u
+        # (p: the parent point). A tire on a beam: term t, load t Z, force t (Z - p).
+        s_ = iw * self.c_s  # (P, n_kinds, f)
+        s_ += self.k_s
+        t_ = iw * self.c_t
+        t_ += self.k_t
+        v_ = t_ - w2 * self.m_u
+        inv_d = s_ + v_
+        np.divide(1.0, inv_d, out=inv_d)
+        s_ *= inv_d  # s / d
+        np.multiply(s_, v_, out=coef[:, 3 : 3 + nk])
+        g_ = s_ * t_
+        inv_d *= t_  # t / d
+        if len(self.spans) > nk:
+            t_b = iw * self.c_b
+            t_b += self.k_b
+            coef[:, 3 + nk :] = t_b
+        gain = np.empty((P, nw, n_f), dtype=complex)
+        for k, (a, b) in enumerate(self.spans):
+            coefficient = g_[:, k, None] if k < nk else t_b[:, k - nk, None]
+            np.multiply(coefficient, z[:, a:b], out=gain[:, a:b])
+        pairs = _real_matmul(self.W, coef)  # (P, n_structural, f)
+        rhs = _real_matmul(self.rows_t, gain)  # (P, nc, f)
+        entries: list[list[CArray | None]] = [[None] * nc for _ in range(nc)]
+        for m, (i, j) in enumerate(self.pairs):
+            entries[i][j] = pairs[:, m]
+        q = np.moveaxis(solve_symmetric(entries, [rhs[:, i] for i in range(nc)]), 0, 1)
+        pq = _real_matmul(self.rows, q)  # (P, nw, f): each slot's parent point
+        forces = gain  # reused: the loads are no longer needed
+        strokes = np.zeros((P, nw, n_f), dtype=complex) if stroke else None
+        for k, (a, b) in enumerate(self.spans):
+            if k >= nk:
+                np.subtract(z[:, a:b], pq[:, a:b], out=forces[:, a:b])
+                forces[:, a:b] *= t_b[:, k - nk, None]
+                continue
+            u = inv_d[:, k, None] * z[:, a:b]
+            u += s_[:, k, None] * pq[:, a:b]
+            np.subtract(z[:, a:b], u, out=forces[:, a:b])
+            forces[:, a:b] *= t_[:, k, None]
+            if strokes is not None:
+                np.subtract(pq[:, a:b], u, out=strokes[:, a:b])
+        return forces, q, strokes
 
 
 def core_response(
@@ -265,119 +447,20 @@ def core_response(
         Spectrum of each suspended wheel's suspension stroke (parent point minus unsprung
         mass) [m]; 0 for wheels riding on a beam.
     """
-    first = vehicles[0]
-    P = len(vehicles)
-    nc = first.n_core
-    nw = first.n_wheels
-    cw = np.array(first.corner_wheels, dtype=int)
-    dw = np.array(first.direct_wheels, dtype=int)
-    nco = cw.size
-    F = omega.size
-    Z = np.broadcast_to(z_wheels, (P, nw, F))
-
-    def stack(name: str) -> Array:
-        return np.stack([getattr(v, name) for v in vehicles])
-
-    rows = np.concatenate([stack("corner_rows"), stack("direct_rows")], axis=1)  # (P,nt,nc)
-    # per-wheel coefficients, computed once per distinct parameter set of a wheel (the two
-    # sides of an axle, the axles of a group usually share theirs): its "kind"
-    ks, cs = stack("corner_stiffness_N_m"), stack("corner_damping_Ns_m")
-    mu = stack("corner_mass_kg")
-    kt, ct = stack("tire_stiffness_N_m"), stack("tire_damping_Ns_m")
-    keys: dict[bytes, int] = {}
-    kinds: list[int] = []
-    values: list[tuple[Array, ...]] = []
-    for j, w in enumerate(cw):
-        key = np.stack([ks[:, j], cs[:, j], mu[:, j], kt[:, w], ct[:, w]])
-        kinds.append(keys.setdefault(key.tobytes(), len(keys)))
-        if kinds[-1] == len(values):
-            values.append(tuple(col[:, None] for col in key))
-    direct_keys: dict[bytes, int] = {}
-    direct_kinds: list[int] = []
-    direct_values: list[tuple[Array, Array]] = []
-    for w in dw:
-        key = np.stack([kt[:, w], ct[:, w]])
-        direct_kinds.append(direct_keys.setdefault(key.tobytes(), len(direct_keys)))
-        if direct_kinds[-1] == len(direct_values):
-            direct_values.append((kt[:, w, None], ct[:, w, None]))
-    # D_ij = K0_ij + i w C0_ij - w^2 M0_ij + sum_kinds coef_k sum_{t of kind k} R_ti R_tj:
-    # one real product with the upper-triangle weights W (P, n_pairs, 3 + n_kinds) of the
-    # structurally nonzero pairs (a left-right symmetric vehicle's bounce-roll weights cancel
-    # exactly)
-    iu, ju = np.triu_indices(nc)
-    n_kinds = len(values) + len(direct_values)
-    W = np.zeros((P, iu.size, 3 + n_kinds))
-    W[:, :, 0] = stack("core_K")[:, iu, ju]
-    W[:, :, 1] = stack("core_C")[:, iu, ju]
-    W[:, :, 2] = stack("core_M")[:, iu, ju]
-    products = rows[:, :, iu] * rows[:, :, ju]  # (P, nt, n_pairs)
-    for j in range(nco):
-        W[:, :, 3 + kinds[j]] += products[:, j]
-    for j in range(dw.size):
-        W[:, :, 3 + len(values) + direct_kinds[j]] += products[:, nco + j]
-    structural = np.flatnonzero(np.any(W != 0.0, axis=(0, 2)))
-    W = np.ascontiguousarray(W[:, structural])
-    rows_t = np.ascontiguousarray(np.swapaxes(rows, 1, 2))
-    nt = nco + dw.size
-    forces = np.empty((P, nw, F), dtype=complex)
-    qc = np.empty((P, nc, F), dtype=complex)
-    stroke = np.zeros((P, nw, F), dtype=complex)
+    core = _Core(vehicles)
+    P, F = core.P, omega.size
+    Z = (z_wheels if z_wheels.ndim == 3 else z_wheels[None])[:, core.order]
+    forces = np.empty((P, core.nw, F), dtype=complex)
+    qc = np.empty((P, core.nc, F), dtype=complex)
+    stroke = np.empty((P, core.nw, F), dtype=complex)
     # frequency blocks small enough for the cache: the same operations, far less memory
     # traffic and no large temporaries
     for a in range(0, F, FREQUENCY_BLOCK):
         sl = slice(a, min(F, a + FREQUENCY_BLOCK))
-        om = omega[sl]
-        iw = 1j * om
-        w2 = om * om
-        z = Z[:, :, sl]
-        n_f = om.size
-        coef = np.empty((P, 3 + n_kinds, n_f), dtype=complex)
-        coef[:, 0] = 1.0
-        coef[:, 1] = iw
-        coef[:, 2] = -w2
-        # corner: e = s v / d, g = s t / d (eliminated unsprung mass), force F = a Z - g p
-        # with a = t (s - w^2 m) / d, stroke p - u = (v p - t Z) / d; direct: F = t (Z - p)
-        coef_g, coef_a, coef_v, coef_t = [], [], [], []
-        for k, (k_s, c_s, m_u, k_t, c_t) in enumerate(values):
-            s_ = k_s + iw * c_s
-            t_ = k_t + iw * c_t
-            v_ = t_ - w2 * m_u
-            inv_d = 1.0 / (s_ + v_)
-            s_d = s_ * inv_d
-            np.multiply(s_d, v_, out=coef[:, 3 + k])
-            coef_g.append(s_d * t_)
-            coef_a.append(t_ * (s_ - w2 * m_u) * inv_d)
-            coef_v.append(v_ * inv_d)
-            coef_t.append(t_ * inv_d)
-        t_direct = []
-        for k, (k_t, c_t) in enumerate(direct_values):
-            t_direct.append(k_t + iw * c_t)
-            coef[:, 3 + len(values) + k] = t_direct[-1]
-        gain = np.empty((P, nt, n_f), dtype=complex)
-        for j, w in enumerate(cw):
-            np.multiply(coef_g[kinds[j]], z[:, w], out=gain[:, j])
-        for j, w in enumerate(dw):
-            np.multiply(t_direct[direct_kinds[j]], z[:, w], out=gain[:, nco + j])
-        pairs = _real_matmul(W, coef)  # (P, n_structural, f)
-        rhs = _real_matmul(rows_t, gain)  # (P, nc, f)
-        entries: list[list[CArray | None]] = [[None] * nc for _ in range(nc)]
-        for m, pair in enumerate(structural):
-            entries[int(iu[pair])][int(ju[pair])] = pairs[:, m]
-        q_blk = solve_symmetric(entries, [rhs[:, i] for i in range(nc)])  # (nc, P, f)
-        qc[:, :, sl] = np.moveaxis(q_blk, 0, 1)
-        pq = _real_matmul(rows, qc[:, :, sl])  # (P, nt, f): each wheel's parent point
-        for j, w in enumerate(cw):
-            k = kinds[j]
-            out = forces[:, w, sl]
-            np.multiply(coef_a[k], z[:, w], out=out)
-            out -= coef_g[k] * pq[:, j]
-            out = stroke[:, w, sl]
-            np.multiply(coef_v[k], pq[:, j], out=out)
-            out -= coef_t[k] * z[:, w]
-        for j, w in enumerate(dw):
-            out = forces[:, w, sl]
-            np.subtract(z[:, w], pq[:, nco + j], out=out)
-            out *= t_direct[direct_kinds[j]]
+        f_b, q_b, s_b = core.block(omega[sl], Z[:, :, sl])
+        forces[:, core.order, sl] = f_b
+        qc[:, :, sl] = q_b
+        stroke[:, core.order, sl] = s_b
     return forces, qc, stroke
 
 
@@ -477,6 +560,11 @@ def analyze_many(
     The set-up (lead-in, pad) is that of the first vehicle's slowest mode and the longest
     pad, so every point of a sweep uses the same window. ``body_outputs=False`` leaves the
     body motions out of ``extras`` (a sweep's points need the wheel forces only).
+
+    On the periodic boundaries without histories the solve and the statistics run in one
+    pass over blocks of frequencies (:func:`_periodic_pass`): Parseval's sums are
+    accumulated block by block and only the force spectra the lift-off check transforms
+    back are kept, in single precision.
     """
     if not vehicles:
         return []
@@ -492,11 +580,26 @@ def analyze_many(
     feet = [footprints(v, footprint_m) for v in vehicles]
     same_inputs = all(np.array_equal(v.wheel_x_m, first.wheel_x_m) and np.array_equal(f, feet[0])
                       for v, f in zip(vehicles, feet, strict=True))
+    wanted = points if body_outputs else None
+    out: list[Result] = []
+    if road.setup.periodic and not histories:
+        step = max(1, LIFT_CHECK_ELEMENTS // max(1, omega.size * first.n_wheels))
+        block = max(512, FREQUENCY_BLOCK // min(step, len(vehicles)))
+        shared = _WheelInputs(road, first, feet[0], block) if same_inputs else None
+        for a in range(0, len(vehicles), step):
+            chunk = list(vehicles[a : a + step])
+            inputs = ([shared] if shared is not None else
+                      [_WheelInputs(road, v, feet[a + p], block) for p, v in enumerate(chunk)])
+            sums = _periodic_pass(road, _Core(chunk), inputs, omega, block,
+                                  body=wanted is not None)
+            for p, v in enumerate(chunk):
+                out.append(_periodic_result(profile, st, road, v, speed_m_s, feet[a + p],
+                                            sums, p, wanted))
+        return out
     if same_inputs:
         z_w: CArray = wheel_spectra(road, first, feet[0])
     else:
         z_w = np.stack([wheel_spectra(road, v, f) for v, f in zip(vehicles, feet, strict=True)])
-    out: list[Result] = []
     step = max(1, CHUNK_ELEMENTS // max(1, omega.size * first.n_core ** 2))
     for a in range(0, len(vehicles), step):
         chunk = list(vehicles[a : a + step])
@@ -504,8 +607,101 @@ def analyze_many(
         forces, q, stroke = core_response(omega, chunk, zc)
         for p, v in enumerate(chunk):
             out.append(_result(profile, st, road, v, speed_m_s, feet[a + p], forces[p], q[p],
-                               stroke[p], omega, histories, points if body_outputs else None))
+                               stroke[p], omega, histories, wanted))
     return out
+
+
+#: Single-precision force spectra elements kept at once for the lift-off check (bounds the
+#: parameter sets of a sweep solved together on the periodic boundaries).
+LIFT_CHECK_ELEMENTS = 1 << 23
+
+
+def _periodic_pass(
+    road: RoadSpectrum,
+    core: _Core,
+    inputs: Sequence[_WheelInputs],
+    omega: Array,
+    block: int,
+    body: bool,
+) -> dict[str, Any]:
+    """One pass over blocks of frequencies on a periodic boundary: solve, accumulate
+    Parseval's sums, keep the force spectra in single precision for the lift-off check.
+
+    With Parseval's weights w_k (:func:`_parseval_weights`), per parameter set:
+    ``force = sum_k w_k |F_k|^2`` and ``rate = sum_k w_k omega_k^2 |F_k|^2`` per wheel
+    (``N^2 var F`` and ``N^2 var dF/dt``), ``stroke`` the same sum of the strokes, and
+    the core coordinates' weighted cross-spectral matrices ``s0 = sum_k w_k q_k q_k^H`` and
+    ``s4 = sum_k w_k omega_k^4 q_k q_k^H`` (body outputs: :func:`_body_summary`).
+    """
+    P, nw, nc = core.P, core.nw, core.nc
+    order = core.order
+    F = omega.size
+    weight = _parseval_weights(road)
+    sums: dict[str, Any] = {
+        "force": np.zeros((P, nw)), "rate": np.zeros((P, nw)),
+        "spectra32": np.empty((P, nw, F), dtype=np.complex64),
+    }
+    if body:
+        sums.update(stroke=np.zeros((P, nw)), s0=np.zeros((P, nc, nc), dtype=complex),
+                    s4=np.zeros((P, nc, nc), dtype=complex))
+    for a in range(0, F, block):
+        sl = slice(a, min(F, a + block))
+        om = omega[sl]
+        w = weight[sl]
+        z = (inputs[0].block(sl, order)[None] if len(inputs) == 1
+             else np.stack([i.block(sl, order) for i in inputs]))
+        forces, q, strokes = core.block(om, z, stroke=body)  # wheels in slot order
+        # |F_k|^2 = re^2 + im^2: one real product of the interleaved parts with both weights
+        both = np.empty((2 * om.size, 2))
+        both[0::2, 0] = both[1::2, 0] = w
+        both[:, 1] = both[:, 0] * np.repeat(om * om, 2)
+        s = np.square(forces.view(np.float64)) @ both  # (P, nw, 2)
+        sums["force"][:, order] += s[..., 0]
+        sums["rate"][:, order] += s[..., 1]
+        sums["spectra32"][:, order, sl] = forces
+        if body:
+            assert strokes is not None
+            sums["stroke"][:, order] += np.square(strokes.view(np.float64)) @ both[:, 0]
+            qh = np.swapaxes(q.conj(), 1, 2)
+            qw = q * w
+            sums["s0"] += qw @ qh
+            qw *= np.square(om * om)
+            sums["s4"] += qw @ qh
+    return sums
+
+
+def _lift_off(spectra32: NDArray[np.complex64], n_fft: int, first: int, n_data: int,
+              static_N: Array) -> Array:
+    """Share of the window each wheel's total load is <= 0, from its force spectrum in
+    single precision (ample to tell a total load <= 0: a relative error of 1e-7), as
+    :func:`pitchroll.tire.lift_off_fraction` without widening the samples."""
+    check = np.fft.irfft(spectra32, n=n_fft, axis=-1)[..., first:n_data]
+    return np.asarray(np.count_nonzero(check <= -static_N.astype(np.float32)[:, None],
+                                       axis=-1) / check.shape[-1], dtype=float)
+
+
+def _periodic_result(
+    profile: RoadProfile,
+    st: bnd.Setup,
+    road: RoadSpectrum,
+    v: AssembledVehicle,
+    speed_m_s: float,
+    feet: Array,
+    sums: dict[str, Any],
+    p: int,
+    points: Sequence[tuple[str, float, float]] | None,
+) -> Result:
+    """The :class:`Result` of parameter set `p` of :func:`_periodic_pass`'s sums."""
+    n = road.n_fft
+    f_std = np.sqrt(sums["force"][p]) / n
+    r_std = np.sqrt(sums["rate"][p]) / n
+    lift = _lift_off(sums["spectra32"][p], n, st.first_sample, road.n_data, v.static_load_N)
+    extras = {}
+    if points is not None:
+        extras = _body_summary(v, points, *_body_stds_cross(
+            v, points, sums["s0"][p], sums["s4"][p], n), np.sqrt(sums["stroke"][p]) / n)
+    return _vehicle_result("spectral", profile, st, v, speed_m_s, feet, f_std, r_std, None,
+                           None, False, lift, extras)
 
 
 def _result(
@@ -522,35 +718,19 @@ def _result(
     histories: bool,
     points: Sequence[tuple[str, float, float]] | None,
 ) -> Result:
-
+    """The :class:`Result` from the whole spectra (histories, or ``lead-in``)."""
     first = st.first_sample
-    if road.setup.periodic and not histories:
-        # Parseval as spectral.statistics, |i w F|^2 = w^2 |F|^2 from one power spectrum
-        n = road.n_fft
-        weight = _parseval_weights(road)
-        square = np.square(np.ascontiguousarray(forces).view(np.float64))
-        f_std = np.sqrt(square @ np.repeat(weight, 2)) / n
-        r_std = np.sqrt(square @ np.repeat(weight * omega**2, 2)) / n
-        f_hist = r_hist = None
+    f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
+                                              histories=histories)
+    if f_hist is None:  # the lift-off check needs the force over the window
+        lift = _lift_off(forces.astype(np.complex64), road.n_fft, first, road.n_data,
+                         v.static_load_N)
     else:
-        f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
-                                                  histories=histories)
-    if f_hist is None:  # the lift-off check needs the force over the window; single
-        # precision is ample to tell a total load <= 0 (a relative error of 1e-7)
-        check = np.fft.irfft(forces.astype(np.complex64), n=road.n_fft,
-                             axis=-1)[..., first : road.n_data]
-    else:
-        check = f_hist
-    static = v.static_load_N
-    if check.dtype == np.float32:  # as tire.lift_off_fraction, without widening the samples
-        lift = np.count_nonzero(check <= -static.astype(np.float32)[:, None],
-                                axis=-1) / check.shape[-1]
-    else:
-        lift = lift_off_fraction(static, check)
+        lift = lift_off_fraction(v.static_load_N, f_hist)
     extras = ({} if points is None
               else body_outputs(road, v, speed_m_s, first, q, stroke, omega, points))
     return _vehicle_result("spectral", profile, st, v, speed_m_s, feet, f_std, r_std, f_hist,
-                          r_hist, histories, lift, extras)
+                           r_hist, histories, lift, extras)
 
 
 def _vehicle_result(
@@ -653,6 +833,82 @@ def _warnings(result: Result, stacklevel: int = 4) -> list[str]:
     return lines
 
 
+def _body_rows(v: AssembledVehicle, points: Sequence[tuple[str, float, float]]
+               ) -> tuple[Array, Array, Array, list[str]]:
+    """Rows over the reduced coordinates q_r: bounce, pitch and roll of each body (zero
+    rows where a body has no such coordinate), the vertical displacement of each body's
+    centre of mass and of the `points`, each group side's stroke; and the group sides."""
+    desc = v.description
+    n = v.M.shape[0]
+    rows: list[Array] = []
+    for b in desc.body:
+        z, pitch, roll = v.body_rows[b.name]
+        rows += [z, pitch if pitch is not None else np.zeros(n),
+                 roll if roll is not None else np.zeros(n)]
+    point_rows = [v.point_row(b.name, b.x, 0.0) for b in desc.body]
+    point_rows += [v.point_row(name, x, y) for name, x, y in points]
+    groups = list(v.group_stroke_rows)
+    g_rows = (np.array([v.group_stroke_rows[k] for k in groups]) if groups
+              else np.zeros((0, n)))
+    return np.array(rows), np.array(point_rows), g_rows, groups
+
+
+def _body_stds_cross(
+    v: AssembledVehicle, points: Sequence[tuple[str, float, float]], s0: CArray, s4: CArray,
+    n_fft: int,
+) -> tuple[Array, Array, Array]:
+    """rms body displacements, point accelerations and group strokes from the core
+    coordinates' weighted cross-spectral matrices (:func:`_periodic_pass`): for a row r,
+    ``var(r q) = r^T S_0 r / N^2`` and the variance of its acceleration ``r^T S_4 r / N^2``
+    (Parseval, periodic boundaries)."""
+    nc = v.n_core
+    disp, acc, groups, _ = _body_rows(v, points)
+
+    def rms(r: Array, s: CArray) -> Array:
+        var = np.einsum("ri,ij,rj->r", r[:, :nc], s, r[:, :nc]).real
+        return np.asarray(np.sqrt(np.maximum(var, 0.0)) / n_fft, dtype=float)
+
+    return rms(disp, s0), rms(acc, s4), rms(groups, s0)
+
+
+def _body_summary(
+    v: AssembledVehicle,
+    points: Sequence[tuple[str, float, float]],
+    disp_std: Array,
+    acc_std: Array,
+    g_std: Array,
+    stroke_std: Array,
+) -> dict[str, Any]:
+    """The body outputs' dict (:func:`body_outputs`) from the standard deviations of the
+    rows of :func:`_body_rows` and of each wheel's suspension stroke."""
+    desc = v.description
+    nb = len(desc.body)
+    disp = np.asarray(disp_std).reshape(nb, 3)
+    bodies = []
+    for i, b in enumerate(desc.body):
+        _, pitch, roll = v.body_rows[b.name]
+        bodies.append({
+            "name": b.name,
+            "bounce_rms_m": float(disp[i, 0]),
+            "pitch_rms_rad": float(disp[i, 1]) if pitch is not None else None,
+            "roll_rms_rad": float(disp[i, 2]) if roll is not None else None,
+            "acceleration_rms_m_s2": float(acc_std[i]),
+        })
+    direct = set(v.direct_wheels)
+    return {
+        "bodies": bodies,
+        "suspension_stroke_rms_m": [None if w in direct else float(stroke_std[w])
+                                    for w in range(v.n_wheels)],
+        "group_stroke_rms_m": {k: float(x)
+                               for k, x in zip(v.group_stroke_rows, g_std, strict=True)},
+        "acceleration_points": [
+            {"body": name, "x_m": float(x), "y_m": float(y),
+             "acceleration_rms_m_s2": float(acc_std[nb + i])}
+            for i, (name, x, y) in enumerate(points)
+        ],
+    }
+
+
 def body_outputs(
     road: RoadSpectrum,
     v: AssembledVehicle,
@@ -669,71 +925,24 @@ def body_outputs(
 
     `q` holds the core coordinates' spectra (n_core, F), `stroke` the wheels' (n_wheels, F).
     """
-    desc = v.description
     nc = v.n_core
-    rows: list[Array] = []
-    for b in desc.body:
-        z, pitch, roll = v.body_rows[b.name]
-        rows.append(z)
-        rows.append(pitch if pitch is not None else np.zeros_like(z))
-        rows.append(roll if roll is not None else np.zeros_like(z))
-    disp_rows = np.array(rows)[:, :nc]
-    acc_rows = [v.point_row(b.name, b.x, 0.0) for b in desc.body]
-    acc_rows += [v.point_row(name, x, y) for name, x, y in points]
-    acc_r = np.array(acc_rows)[:, :nc]
-    groups = list(v.group_stroke_rows)
-    g_rows = (np.array([v.group_stroke_rows[k] for k in groups])[:, :nc] if groups
-              else np.zeros((0, nc)))
     if road.setup.periodic:
-        # Parseval for every combination r q of the core coordinates at once: with the
-        # weighted cross-spectral matrices S_p = sum_k w_k omega_k^p q_k q_k^H,
-        # var(r q) = r^T S_0 r / N^2 and var of its acceleration r^T S_4 r / N^2
+        # Parseval for every combination r q of the core coordinates at once (the weighted
+        # cross-spectral matrices of :func:`_periodic_pass`)
         weight = _parseval_weights(road)
         qh = q.conj().T
         s0 = (q * weight) @ qh
         s4 = (q * (weight * omega**4)) @ qh
-
-        def rms(r: Array, s: CArray) -> Array:
-            var = np.einsum("ri,ij,rj->r", r, s, r).real
-            return np.asarray(np.sqrt(np.maximum(var, 0.0)) / road.n_fft, dtype=float)
-
-        disp_std = rms(disp_rows, s0)
-        acc_std = rms(acc_r, s4)
-        g_std = rms(g_rows, s0)
-        stroke_std = _std(road, stroke, speed_m_s, first)
-    else:
-        disp = _real_matmul(disp_rows, q)  # (3 n_bodies, F)
-        acc = -(omega * omega) * _real_matmul(acc_r, q)
-        gstroke = _real_matmul(np.ascontiguousarray(g_rows), q)
-        stds = _std(road, np.concatenate([disp, acc, stroke, gstroke]), speed_m_s, first)
-        disp_std = stds[: disp_rows.shape[0]]
-        acc_std = stds[disp_rows.shape[0] : disp_rows.shape[0] + len(acc_rows)]
-        stroke_std = stds[disp_rows.shape[0] + len(acc_rows) :][: v.n_wheels]
-        g_std = stds[disp_rows.shape[0] + len(acc_rows) + v.n_wheels :]
-    nb = len(desc.body)
-    disp_std = disp_std.reshape(nb, 3)
-    bodies = []
-    for i, b in enumerate(desc.body):
-        _, pitch, roll = v.body_rows[b.name]
-        bodies.append({
-            "name": b.name,
-            "bounce_rms_m": float(disp_std[i, 0]),
-            "pitch_rms_rad": float(disp_std[i, 1]) if pitch is not None else None,
-            "roll_rms_rad": float(disp_std[i, 2]) if roll is not None else None,
-            "acceleration_rms_m_s2": float(acc_std[i]),
-        })
-    direct = set(v.direct_wheels)
-    return {
-        "bodies": bodies,
-        "suspension_stroke_rms_m": [None if w in direct else float(stroke_std[w])
-                                    for w in range(v.n_wheels)],
-        "group_stroke_rms_m": {k: float(x) for k, x in zip(groups, g_std, strict=True)},
-        "acceleration_points": [
-            {"body": name, "x_m": float(x), "y_m": float(y),
-             "acceleration_rms_m_s2": float(acc_std[nb + i])}
-            for i, (name, x, y) in enumerate(points)
-        ],
-    }
+        cross = _body_stds_cross(v, points, s0, s4, road.n_fft)
+        return _body_summary(v, points, *cross, _std(road, stroke, speed_m_s, first))
+    disp_rows, acc_rows, g_rows, _ = _body_rows(v, points)
+    disp = _real_matmul(np.ascontiguousarray(disp_rows[:, :nc]), q)  # (3 n_bodies, F)
+    acc = -(omega * omega) * _real_matmul(np.ascontiguousarray(acc_rows[:, :nc]), q)
+    gstroke = _real_matmul(np.ascontiguousarray(g_rows[:, :nc]), q)
+    stds = _std(road, np.concatenate([disp, acc, stroke, gstroke]), speed_m_s, first)
+    nd, na, nw = disp_rows.shape[0], acc_rows.shape[0], v.n_wheels
+    return _body_summary(v, points, stds[:nd], stds[nd : nd + na],
+                         stds[nd + na + nw :], stds[nd + na : nd + na + nw])
 
 
 # ---------------------------------------------------------------------- time domain

@@ -309,3 +309,33 @@ def test_resume_accepts_a_record_with_the_old_suffixed_keys(in_process: Path, ne
     (out / "run.json").write_text(json.dumps(record))
     with pytest.raises(OptionError, match=r"other parameters \(fleet"):
         fleet_batch.run_fleet_batch([network / "roads"], params, out)
+
+
+def test_callers_client_maps_come_back_and_are_written_here(
+        in_process: Path, network: Path, tmp_path: Path) -> None:
+    """With a caller's client (or --scheduler) the workers may not see OUTDIR: the maps come
+    back with the outcome and this process writes them; the same files as in this process."""
+    distributed = pytest.importorskip("distributed")
+    params = fleet_batch.FleetBatchParameters(fleet.load_fleet(network / "fleet.toml"))
+    out = tmp_path / "client"
+    seen: list[bool] = []
+    real = fleet_batch.FleetOutputFolder.write_part
+
+    def spy(self, outcome):  # type: ignore[no-untyped-def]
+        seen.append(bool(outcome.get("maps")))
+        return real(self, outcome)
+
+    with distributed.LocalCluster(
+        processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None,
+        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, silence_logs=50,
+        local_directory=str(tmp_path / "dask"),
+    ) as cluster, distributed.Client(cluster, set_as_default=False) as client, \
+            pytest.MonkeyPatch.context() as mp:
+        mp.setattr(fleet_batch.FleetOutputFolder, "write_part", spy)
+        summary = fleet_batch.run_fleet_batch([network / "roads"], params, out, client=client)
+    assert summary.where == "client" and (summary.n_results, summary.n_errors) == (N_SECTIONS, 1)
+    assert seen.count(True) == N_SECTIONS  # each section's map travelled back
+    assert not any("maps" in json.loads(p.read_text()) for p in (out / "parts").glob("*.json"))
+    for folder in pd.read_csv(in_process / "fleet.csv")["map"]:
+        for name in ("map.csv", "hotspots.csv"):
+            assert (out / folder / name).read_bytes() == (in_process / folder / name).read_bytes()

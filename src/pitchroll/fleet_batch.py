@@ -41,10 +41,13 @@ units as suffixes, none for dimensionless quantities):
 writer (:func:`pitchroll.fleet.write_outputs`: the glossary's names, each file atomic,
 the umask's modes). ``<hash>`` is the first 8 hex digits of the SHA-1 of the section's
 resolved path (:func:`map_folder`), so that sections of one name in different folders do
-not meet and a section keeps its folder from run to run. The maps travel back with the
-task's outcome and are written by this process before the section's part: a section
-whose part is recorded has its maps, and one whose map folder has lost a file is mapped
-again on the next run (:meth:`FleetOutputFolder.read_parts`).
+not meet and a section keeps its folder from run to run. A task on this machine (in this
+process, or on the embedded LocalCluster) writes its sections' maps itself, in parallel;
+on a ``--scheduler`` or a caller's client, whose workers may not see OUTDIR, the maps
+travel back with the task's outcome and this process writes them. Either way they are
+written before the section's part is recorded: a section whose part is recorded has its
+maps, and one whose map folder has lost a file is mapped again on the next run
+(:meth:`FleetOutputFolder.read_parts`).
 
 ``worst_stretches.csv``: the hot spots of every section in one table ranked by peak
 amplification (:func:`pitchroll.fleet.worst_stretches`: ``rank, profile, rank_in_profile,
@@ -62,7 +65,7 @@ import math
 import os
 import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -131,6 +134,12 @@ class FleetBatchParameters:
         As ``--spikes`` (a spike warning lands in the section's ``warnings``).
     start_m, end_m : float, optional
         Chainage window of every section [m].
+    maps_written_in : str, optional
+        OUTDIR as the tasks see it, when they run on this machine (in this process or on
+        the embedded LocalCluster): each task then writes its sections' maps there itself,
+        in parallel. None (a ``--scheduler`` or a caller's client, whose workers may not
+        see OUTDIR): the maps travel back with the outcome and this process writes them.
+        Not recorded (it cannot change a number).
     """
 
     fleet: Fleet
@@ -142,6 +151,7 @@ class FleetBatchParameters:
     spikes: str = "warn"
     start_m: float | None = None
     end_m: float | None = None
+    maps_written_in: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if not (isinstance(self.exponent, (int, float)) and math.isfinite(self.exponent)
@@ -300,8 +310,11 @@ def run_sections(paths: Sequence[str], params: FleetBatchParameters) -> dict[str
     dict
         ``files``, ``results`` (rows of :func:`section_map`), ``errors`` (as
         :func:`pitchroll.batch.run_task`) and ``maps``: per row's map folder, what
-        :meth:`FleetOutputFolder.write_part` writes there before it records the part.
+        :meth:`FleetOutputFolder.write_part` writes there before it records the part
+        (empty when the task wrote them itself, ``params.maps_written_in``).
     """
+    from pitchroll.fleet import write_outputs
+
     results: list[dict[str, Any]] = []
     errors: list[dict[str, Any]] = []
     maps: dict[str, Any] = {}
@@ -311,8 +324,14 @@ def run_sections(paths: Sequence[str], params: FleetBatchParameters) -> dict[str
         except Exception as exc:  # noqa: BLE001 - every per-section failure becomes a row
             errors.append({"profile": str(path), "error": batch.error_text(exc)})
             continue
+        if params.maps_written_in is None:
+            maps[row["map"]] = written
+        else:  # this machine: written here, before the outcome (and its part) exists; a
+            # failure to write (a full disk) stops the batch, as a part that cannot be written
+            fmap, info, road = written
+            (Path(params.maps_written_in) / MAPS_DIR).mkdir(exist_ok=True)
+            write_outputs(fmap, info, Path(params.maps_written_in) / row["map"], road)
         results.append(row)
-        maps[row["map"]] = written
     return {"files": list(paths), "results": results, "errors": errors, "maps": maps}
 
 
@@ -432,6 +451,9 @@ def run_fleet_batch(inputs: Sequence[str | Path], params: FleetBatchParameters,
     pitchroll.batch.BatchSummary
     """
     options.setdefault("in_process_max_files", IN_PROCESS_MAX_SECTIONS)
+    if options.get("scheduler") is None and options.get("client") is None and \
+            params.maps_written_in is None:  # the tasks run on this machine
+        params = replace(params, maps_written_in=str(Path(outdir).absolute()))
     return batch.run_batch(inputs, params, outdir, files_per_task=sections_per_task,
                            task=run_sections, folder=FleetOutputFolder, **options)
 

@@ -173,6 +173,14 @@ def test_each_sections_map_equals_pitchroll_fleet_on_it_alone(
             else:
                 assert float(row[column]) == pytest.approx(float(top[key]), rel=1e-9), column
         assert row["peak_amplification"] == pytest.approx(top["peak_amplification"], rel=1e-12)
+        # the worst stretch's share is the sum of its positions' shares in the map
+        cells = my_map[(my_map["wheel_path"] == row["worst_stretch_wheel_path"])
+                       & (my_map["x_m"] >= row["worst_stretch_start_m"] - 1e-9)
+                       & (my_map["x_m"] <= row["worst_stretch_end_m"] + 1e-9)]
+        assert cells["damage_share"].sum() == pytest.approx(row["worst_stretch_damage_share"],
+                                                            rel=1e-6)
+        assert len(cells) * (my_map["x_m"].iloc[1] - my_map["x_m"].iloc[0]) == pytest.approx(
+            row["worst_stretch_length_m"])
 
 
 def test_worst_stretches_rank_every_sections_hot_spots(

@@ -120,4 +120,5 @@ def _worst(outdir: Any) -> str:
     h = top.iloc[0]
     return (f"worst stretch: {h['profile']} {h['start_m']:.2f}-{h['end_m']:.2f} m, wheel path "
             f"{int(h['wheel_path'])}, peak amplification {h['peak_amplification']:.3g} at "
-            f"{h['peak_m']:.2f} m ({h['top_contributor']} contributes most)")
+            f"{h['peak_m']:.2f} m ({h['top_contributor']} contributes most)"
+            + (f"; its map: {outdir / h['map']}" if isinstance(h.get("map"), str) else ""))

@@ -152,3 +152,18 @@ def test_closed_and_lead_in_maps_are_not_loops() -> None:
     assert not closed.periodic
     assert all(h["end_m"] >= h["start_m"] for h in closed.hotspots)
     assert not loop_map(0, "lead-in").periodic
+
+
+def test_figure_envelope_keeps_every_runs_extremes_in_road_order() -> None:
+    rng = np.random.default_rng(3)
+    x = np.arange(200_001) * 0.05
+    y = rng.normal(size=x.size)
+    y[123_456] = 9.0  # a hot spot's peak must be drawn where it is
+    xs, ys = fleet._envelope(x, y, points=4000)
+    assert xs.size == ys.size == 4000
+    assert np.all(np.diff(xs) >= 0)
+    assert ys.max() == 9.0 and xs[np.argmax(ys)] == x[123_456]
+    assert ys.min() == y.min()
+    np.testing.assert_array_equal(ys, y[np.round(xs / 0.05).astype(int)])
+    short = np.arange(10.0)
+    assert fleet._envelope(short, short)[1] is short

@@ -109,6 +109,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError, field_validator, mo
 
 from pitchroll.damage import DEFAULT_EXPONENT, DEFAULT_PAYLOAD_FRACTION, STANDARD_AXLE_N
 from pitchroll.errors import OptionError, PitchrollError, VehicleError
+from pitchroll.filecheck import read_toml
 from pitchroll.names import QUANTITIES
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
@@ -531,7 +532,7 @@ def _load_vehicle(spec: str, base_dir: Path | None, where: str) -> tuple[Any, bo
         path = base_dir / path
     try:
         if path.is_file():
-            raw = tomllib.loads(path.read_text("utf-8"))
+            raw = read_toml(path, "vehicle", VehicleError)
             table = raw.get("vehicle") if isinstance(raw, dict) else None
             if isinstance(table, dict) and ("axle" in table or "body" in table):
                 return _assembly(str(path)).load_whole_vehicle(path), True
@@ -589,17 +590,9 @@ def load_fleet(path: str | Path) -> Fleet:
         One line naming the file and the field.
     """
     p = Path(path)
-    if p.is_dir():
-        raise VehicleError(f"{p}: is a directory, not a fleet TOML file")
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise VehicleError(f"{p}: cannot read fleet file ({exc.strerror})") from None
-    try:
-        data = tomllib.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else "not UTF-8"
-        raise VehicleError(f"{p}: not a valid TOML fleet file ({first})") from None
+    # regular file, size, encoding, nesting checked before parsing (a FIFO hung, /dev/zero
+    # filled the memory, deep nesting overflowed the parser)
+    data = read_toml(p, "fleet", VehicleError)
     return fleet_from_dict(data, str(p), p.parent)
 
 
@@ -1489,6 +1482,32 @@ def summary(fmap: FleetMap, run: FleetRun | None = None) -> dict[str, Any]:
     return out
 
 
+#: A line of more points than this is drawn as its envelope (display only).
+DISPLAY_POINTS = 4000
+
+
+def _envelope(x: FArray, y: FArray, points: int = DISPLAY_POINTS) -> tuple[FArray, FArray]:
+    """`y` over `x` for drawing: as it is when short, else the minimum and the maximum of
+    each of `points` / 2 runs of samples, in their order (every peak and trough drawn, at a
+    fraction of the cost of drawing every sample; the figure's width holds far fewer
+    pixels)."""
+    n = y.size
+    if n <= points:
+        return x, y
+    runs = points // 2
+    edges = np.linspace(0, n, runs + 1).astype(int)
+    lo = np.minimum.reduceat(y, edges[:-1])
+    hi = np.maximum.reduceat(y, edges[:-1])
+    i_lo = np.array([a + int(np.argmin(y[a:b])) for a, b in zip(edges[:-1], edges[1:],
+                                                                 strict=True)])
+    i_hi = np.array([a + int(np.argmax(y[a:b])) for a, b in zip(edges[:-1], edges[1:],
+                                                                 strict=True)])
+    first = i_lo <= i_hi  # keep each run's two points in road order
+    order = np.column_stack([np.where(first, i_lo, i_hi), np.where(first, i_hi, i_lo)])
+    values = np.column_stack([np.where(first, lo, hi), np.where(first, hi, lo)])
+    return x[order.ravel()], values.ravel()
+
+
 def plot_map(fmap: FleetMap, profile: RoadProfile | None = None, axes: Any = None) -> Any:
     """The profile on top, the amplification map below, the hot spots marked.
 
@@ -1517,21 +1536,30 @@ def plot_map(fmap: FleetMap, profile: RoadProfile | None = None, axes: Any = Non
         for t in range(profile.n_tracks):
             z = profile.elevation_m[t]
             z = z - uniform_filter1d(z, width, mode="nearest")  # for display only
-            top.plot(x, 1e3 * z, lw=0.6, label=f"track {t + 1} ({profile.track_names[t]})")
+            top.plot(*_envelope(x, 1e3 * z), lw=0.6,
+                     label=f"track {t + 1} ({profile.track_names[t]})")
         top.legend(loc="upper right", fontsize=8)
     top.set_ylabel(f"elevation less its\n{DISPLAY_HIGHPASS_M:g} m mean [mm]")
     top.set_title(f"{Path(fmap.source).name}: fleet amplification of the aggregate force "
                   f"(n = {fmap.exponent:g})", fontsize=10)
     for ip, path in enumerate(fmap.wheel_paths):
-        bottom.plot(fmap.x_m, fmap.amplification[ip], lw=0.5, alpha=0.8,
+        bottom.plot(*_envelope(fmap.x_m, fmap.amplification[ip]), lw=0.5, alpha=0.8,
                     label=f"wheel path {path}")
+    spans: list[tuple[float, float]] = []
     for h in fmap.hotspots:
-        spans = [(h["start_m"], h["end_m"] + fmap.dx_m)]
         if h["end_m"] < h["start_m"]:  # across the loop's end: shaded at both ends
-            spans = [(h["start_m"], fmap.x_m[-1] + fmap.dx_m), (fmap.x_m[0], spans[0][1])]
+            spans += [(h["start_m"], fmap.x_m[-1] + fmap.dx_m),
+                      (fmap.x_m[0], h["end_m"] + fmap.dx_m)]
+        else:
+            spans.append((h["start_m"], h["end_m"] + fmap.dx_m))
+    if spans:  # one collection per axes (an axvspan each is slow for a long road's hundreds)
+        from matplotlib.collections import PolyCollection
+
+        boxes = [[(a, 0.0), (a, 1.0), (b, 1.0), (b, 0.0)] for a, b in spans]
         for ax in (top, bottom):
-            for a, b in spans:
-                ax.axvspan(a, b, color="red", alpha=0.2, lw=0)
+            ax.add_collection(PolyCollection(boxes, transform=ax.get_xaxis_transform(),
+                                             facecolors="red", alpha=0.2, linewidths=0),
+                              autolim=False)
     for h in fmap.hotspots[:20]:
         bottom.plot([h["peak_m"]], [h["peak_amplification"]], "v", color="red", ms=4)
         if h["rank"] <= 5:

@@ -41,7 +41,9 @@ equal the lever rule where the vehicle is statically determinate.
 from __future__ import annotations
 
 import math
+import os
 import tomllib
+import unicodedata
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -51,9 +53,17 @@ from typing import Annotated, Any
 
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import BaseModel, ConfigDict, PlainSerializer, PlainValidator, ValidationError
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    PlainSerializer,
+    PlainValidator,
+    PrivateAttr,
+    ValidationError,
+)
 
 from pitchroll.errors import VehicleError
+from pitchroll.limits import MAX_AXLES, MAX_BODIES, MAX_VEHICLE_LENGTH_M, MIN_AXLE_SPACING_M
 from pitchroll.tire import DEFAULT_FOOTPRINT_M, MAX_FOOTPRINT_M
 from pitchroll.vehicle import STANDARD_GRAVITY
 
@@ -61,6 +71,45 @@ Array = NDArray[np.float64]
 
 #: Tolerance on "the same x" for supports and on a pitch-free body's x [m].
 X_TOLERANCE_M = 1e-9
+
+#: Plausible range of every numeric field of a whole vehicle, per table: (low, high, unit and
+#: why). Per wheel side where a field is halved per side. As for the two-contact vehicle
+#: (:data:`pitchroll.vehicle.PLAUSIBLE_RANGES`): wide enough for a per-unit model and for any
+#: road vehicle, narrow enough that a unit mistake (t for kg, N/mm for N/m) or a number such as
+#: 1e-300 that would underflow the model's frequencies is refused instead of printing NaN.
+#: x and the hitch's x are bounded by :data:`pitchroll.limits.MAX_VEHICLE_LENGTH_M`, the tire
+#: footprint by :data:`pitchroll.tire.MAX_FOOTPRINT_M`.
+PLAUSIBLE_RANGES: dict[str, dict[str, tuple[float, float, str]]] = {
+    "vehicle": {
+        "track_width": (0.1, 10.0, "m: wheel paths 0.1 m (a scale model) to 10 m (the "
+                        "widest mining trucks) apart"),
+    },
+    "body": {
+        "mass": (1e-3, 1e6, "kg: a per-unit model (1 kg) to a 1000 t body"),
+        "pitch_inertia": (1e-6, 1e9, "kg m^2: up to a 1000 t body 100 m long"),
+        "roll_inertia": (1e-6, 1e8, "kg m^2: up to a 1000 t body 10 m wide and high"),
+    },
+    "group": {
+        "mass": (0.0, 1e5, "kg: a walking beam with its axles, up to 100 t"),
+        "pitch_inertia": (0.0, 1e7, "kg m^2"),
+        "suspension_stiffness": (1e-3, 1e10, "N/m"),
+        "suspension_damping": (0.0, 1e9, "N s/m"),
+    },
+    "axle": {
+        "unsprung_mass": (0.0, 1e5, "kg: 0 only on a group's axle, else at least 1e-4 kg"),
+        "suspension_stiffness": (1e-3, 1e10, "N/m"),
+        "suspension_damping": (0.0, 1e9, "N s/m"),
+        "tire_stiffness": (1e-3, 1e10, "N/m"),
+        "tire_damping": (0.0, 1e9, "N s/m"),
+    },
+}
+#: Smallest unsprung mass of a suspended wheel [kg] (:data:`pitchroll.vehicle.PLAUSIBLE_RANGES`).
+MIN_UNSPRUNG_MASS_KG = 1e-4
+#: Natural frequencies an assembled vehicle may have [Hz]: body modes of road vehicles lie at
+#: 0.5-4 Hz and wheel hop at 8-20 Hz; outside 0.05-300 Hz (the bands of
+#: :data:`pitchroll.vehicle.PLAUSIBLE_FREQUENCY_HZ`) a mass, inertia or stiffness is in the
+#: wrong unit, and the solvers' steps and bandwidths would be meaningless.
+PLAUSIBLE_FREQUENCY_HZ = (0.05, 300.0)
 
 
 # ------------------------------------------------------------------ value checks
@@ -70,16 +119,21 @@ def _reject_bool(value: Any) -> None:
 
 
 def _number(minimum: float, strict: bool, upper: float = 1e12) -> Any:
-    """A validator of one finite number >= (or >) `minimum`."""
+    """A validator of one finite number >= (or >) `minimum` and at most `upper`."""
     sign = ">" if strict else ">="
 
     def check(value: Any) -> float:
         _reject_bool(value)
-        x = float(value)
-        if not math.isfinite(x) or abs(x) > upper:
-            raise ValueError(f"must be a finite number, at most {upper:g} in size, got {value!r}")
+        try:
+            x = float(value)
+        except OverflowError:  # an integer beyond float's range
+            x = math.inf
+        if not math.isfinite(x):
+            raise ValueError(f"must be a finite number, got {value!r}")
         if x < minimum or (strict and x == minimum):
             raise ValueError(f"must be {sign} {minimum:g}, got {value!r}")
+        if x > upper:
+            raise ValueError(f"must be at most {upper:g}, got {value!r}")
         return x
 
     return check
@@ -101,21 +155,38 @@ def _sided(minimum: float, strict: bool, upper: float = 1e12) -> Any:
     return check
 
 
+#: Longest name of a vehicle, body or group [characters].
+MAX_NAME_CHARS = 200
+#: Unicode categories refused in names: control and format characters (newlines, tabs,
+#: bidirectional overrides such as U+202E, zero-width joiners), surrogates, line and
+#: paragraph separators; they would break the one-line messages, tables and CSV headers.
+_BAD_NAME_CATEGORIES = frozenset({"Cc", "Cf", "Cs", "Zl", "Zp"})
+
+
 def _name(value: Any) -> str:
     if not isinstance(value, str) or not value.strip():
         raise ValueError(f"must be a non-empty string, got {value!r}")
+    if len(value) > MAX_NAME_CHARS:
+        raise ValueError(f"must be at most {MAX_NAME_CHARS} characters, got {len(value)}")
+    bad = next((c for c in value if unicodedata.category(c) in _BAD_NAME_CATEGORIES), None)
+    if bad is not None:
+        raise ValueError(
+            f"must be printable text without control or format characters, got {bad!r} "
+            f"(U+{ord(bad):04X}) in {value[:40]!r}"
+        )
     return value
 
 
 def _wheel_paths(value: Any) -> int:
-    if isinstance(value, bool) or value not in (1, 2):
-        raise ValueError(f"must be 1 (pitch plane) or 2 (pitch and roll), got {value!r}")
+    if type(value) is not int or value not in (1, 2):
+        raise ValueError(f"must be the integer 1 (pitch plane) or 2 (pitch and roll), got "
+                         f"{value!r}")
     return int(value)
 
 
 Positive = Annotated[float, PlainValidator(_number(0.0, True))]
 NonNegative = Annotated[float, PlainValidator(_number(0.0, False))]
-Distance = Annotated[float, PlainValidator(_number(0.0, False, 1e4))]
+Distance = Annotated[float, PlainValidator(_number(0.0, False, MAX_VEHICLE_LENGTH_M))]
 Sided = float | tuple[float, float]
 
 
@@ -194,6 +265,12 @@ class WholeVehicle(_Table):
     body: list[Body]
     axle: list[Axle]
     group: list[Group] = []
+    _source: str = PrivateAttr(default="vehicle")
+
+    @property
+    def source(self) -> str:
+        """Where the description came from (its file or preset), for messages."""
+        return self._source
 
     def to_dict(self) -> dict[str, Any]:
         """The description as plain JSON-ready values (the TOML's structure)."""
@@ -235,6 +312,12 @@ class WholeVehicle(_Table):
                     f"vehicle: '{key}': there is no {table} {index} (1-{len(rows)})"
                 )
             rows[int(index) - 1][name] = value
+        if data["wheel_paths"] == 1 and self.wheel_paths == 2:
+            # the pitch-plane copy of a 3-D vehicle: its roll-only fields are dropped
+            if "track_width" not in changes:
+                data["track_width"] = None
+            for row in data["body"]:
+                row["roll_inertia"] = None
         return parse(data, "vehicle")
 
 
@@ -287,6 +370,7 @@ def parse(data: Any, where: str) -> WholeVehicle:
     except ValidationError as exc:
         raise VehicleError(_error_line(exc, where, data)) from None
     check(desc, where)
+    desc._source = where
     return desc
 
 
@@ -318,6 +402,25 @@ def check(desc: WholeVehicle, where: str) -> None:
     paths = desc.wheel_paths
     if paths == 2 and desc.track_width is None:
         raise VehicleError(f"{where}: [vehicle]: wheel_paths = 2 needs 'track_width' [m]")
+    for kind, items, limit in (("body", desc.body, MAX_BODIES), ("group", desc.group, MAX_BODIES),
+                               ("axle", desc.axle, MAX_AXLES)):
+        if len(items) > limit:
+            raise VehicleError(
+                f"{where}: [vehicle]: {len(items)} [[vehicle.{kind}]] tables; at most {limit}"
+            )
+    if paths == 1:
+        if desc.track_width is not None:
+            raise VehicleError(
+                f"{where}: [vehicle]: 'track_width' applies to wheel_paths = 2 only (a "
+                "pitch-plane vehicle has one wheel path); remove it or set wheel_paths = 2"
+            )
+        for i, b in enumerate(desc.body):
+            if b.roll_inertia is not None:
+                raise VehicleError(
+                    f"{where}: body {i + 1} ('{b.name}'): 'roll_inertia' applies to "
+                    "wheel_paths = 2 only (a pitch-plane vehicle does not roll); remove it"
+                )
+    _check_ranges(desc, where)
     if not desc.body:
         raise VehicleError(f"{where}: [vehicle]: at least one [[vehicle.body]] is needed")
     if not desc.axle:
@@ -387,6 +490,12 @@ def check(desc: WholeVehicle, where: str) -> None:
                 f"{where_a}: x = {a.x:g} m is not behind axle {i} (x = {previous:g} m); list "
                 "the axles front to rear"
             )
+        if a.x - previous < MIN_AXLE_SPACING_M:
+            raise VehicleError(
+                f"{where_a}: x = {a.x:g} m is only {a.x - previous:.3g} m behind axle {i} "
+                f"(x = {previous:g} m); axles lie at least {MIN_AXLE_SPACING_M:g} m apart "
+                "(closer, their wheels would overlap)"
+            )
         previous = a.x
         has_k = a.suspension_stiffness is not None
         has_c = a.suspension_damping is not None
@@ -451,6 +560,26 @@ def check(desc: WholeVehicle, where: str) -> None:
                     f"{where}: body {i + 1} ('{item.name}'): missing key 'pitch_inertia' "
                     "[kg m^2] (its supports lie at more than one x)"
                 )
+
+
+def _check_ranges(desc: WholeVehicle, where: str) -> None:
+    """Every numeric field inside :data:`PLAUSIBLE_RANGES` (one-line VehicleError)."""
+    tables: tuple[tuple[str, Sequence[BaseModel]], ...] = (
+        ("vehicle", [desc]), ("body", desc.body), ("group", desc.group), ("axle", desc.axle))
+    for kind, items in tables:
+        for i, item in enumerate(items):
+            place = "[vehicle]" if kind == "vehicle" else f"{kind} {i + 1}"
+            for key, (low, high, why) in PLAUSIBLE_RANGES[kind].items():
+                value = getattr(item, key)
+                if value is None:
+                    continue
+                for x in value if isinstance(value, tuple) else (value,):
+                    small = key == "unsprung_mass" and 0.0 < x < MIN_UNSPRUNG_MASS_KG
+                    if small or not low <= x <= high:
+                        raise VehicleError(
+                            f"{where}: {place}: field '{key}' = {x!r} is outside its "
+                            f"plausible range [{low:g}, {high:g}] {why}"
+                        )
 
 
 # ------------------------------------------------------------------ assembly
@@ -779,14 +908,15 @@ def assemble(desc: WholeVehicle) -> AssembledVehicle:
         np.linalg.cholesky(K_r)
     except np.linalg.LinAlgError:
         raise VehicleError(
-            f"vehicle '{desc.name}': the assembled stiffness matrix is singular (a body or "
-            "group not carried by its supports)"
+            f"{desc.source}: vehicle '{desc.name}': the assembled stiffness matrix is singular "
+            "(a body or group not carried by its supports)"
         ) from None
     f_g = -g0 * (T.T @ weight)
     q_static = np.linalg.solve(K_r, f_g)
     q_static += np.linalg.solve(K_r, f_g - K_r @ q_static)  # one refinement step
     contact_r = contact @ T
     static = -kt * (contact_r @ q_static)
+    _check_static_loads(desc, static, wheel_labels)
 
     # the fast path's core: bodies and beams (first n_core reduced coordinates)
     core_idx = list(range(n_core))
@@ -815,7 +945,7 @@ def assemble(desc: WholeVehicle) -> AssembledVehicle:
             rr = rr @ T
         body_rows[b.name] = (rz @ T, rp, rr)
     reduced_labels = tuple(labels[i] for i in independent)
-    return AssembledVehicle(
+    assembled = AssembledVehicle(
         description=desc,
         coordinates=reduced_labels,
         M=reduce(M),
@@ -849,6 +979,38 @@ def assemble(desc: WholeVehicle) -> AssembledVehicle:
         body_rows=body_rows,
         group_stroke_rows={k: v @ T for k, v in group_stroke_full.items()},
     )
+    _check_frequencies(assembled)
+    return assembled
+
+
+def _check_static_loads(desc: WholeVehicle, static_N: Array, labels: list[str]) -> None:
+    """Every wheel carries a positive static load [N]: a centre of mass, a group or a hitch
+    outside the supports it rests on would make a wheel pull on the road (the vehicle would
+    tip over), which no linear answer can mean."""
+    bad = np.flatnonzero(~(static_N > 0.0))
+    if bad.size:
+        w = int(bad[0])
+        raise VehicleError(
+            f"{desc.source}: {labels[w]}: static tire load {static_N[w]:.4g} N is not > 0: "
+            "a centre of mass, group or hitch lies outside the supports it rests on (the "
+            "vehicle would tip over); check the bodies', groups' and hitches' x"
+        )
+
+
+def _check_frequencies(vehicle: AssembledVehicle) -> None:
+    """Natural frequencies inside :data:`PLAUSIBLE_FREQUENCY_HZ` (a unit mistake otherwise)."""
+    low, high = PLAUSIBLE_FREQUENCY_HZ
+    f_hz = vehicle.natural_frequencies_hz
+    if not np.all(np.isfinite(f_hz)):
+        raise VehicleError(f"{vehicle.description.source}: the vehicle's natural frequencies "
+                           "are not finite (a mass, inertia or stiffness out of scale)")
+    for value, what in ((f_hz.min(initial=low), "lowest"), (f_hz.max(initial=high), "highest")):
+        if not low <= value <= high:
+            raise VehicleError(
+                f"{vehicle.description.source}: the vehicle's {what} natural frequency is "
+                f"{value:.3g} Hz, outside the plausible {low:g}-{high:g} Hz (a mass, inertia "
+                "or stiffness in the wrong unit?)"
+            )
 
 
 # ------------------------------------------------------------------ files and presets
@@ -862,39 +1024,52 @@ def preset_names() -> list[str]:
 
 
 def _read_toml(path: Path) -> dict[str, Any]:
-    if path.is_dir():
-        raise VehicleError(f"{path}: is a directory, not a vehicle TOML file")
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise VehicleError(f"{path}: cannot read vehicle file ({exc.strerror})") from None
-    try:
-        return tomllib.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else "not UTF-8"
-        raise VehicleError(f"{path}: not a valid TOML vehicle file ({first})") from None
+    """A vehicle TOML file through :func:`pitchroll.filecheck.read_toml` (regular file, size,
+    encoding, nesting checked before parsing; one-line VehicleError)."""
+    from pitchroll.filecheck import read_toml
+
+    return read_toml(path, "vehicle", VehicleError)
 
 
 def is_whole_vehicle(path_or_preset: str | Path) -> bool:
-    """True for a whole-vehicle preset name or a TOML file with ``[[vehicle.body]]`` tables."""
+    """True for a whole-vehicle preset name or a TOML file with ``[[vehicle.body]]`` or
+    ``[[vehicle.axle]]`` tables; False for a two-contact preset or vehicle file.
+
+    Raises
+    ------
+    VehicleError
+        For a name that is no preset and no file, and for a file that cannot be a vehicle
+        of either kind (not a regular file, too large, not UTF-8, not TOML): the one line
+        names the file and what is wrong, instead of a later "--model is required".
+    """
+    from pitchroll.vehicle import PRESETS
+
     text = str(path_or_preset)
     if text in preset_names():
         return True
+    if text in PRESETS:
+        return False
     path = Path(path_or_preset)
-    if not path.is_file():
-        return False
-    try:
-        data = _read_toml(path)
-    except VehicleError:
-        return False
+    if not text.strip() or (not path.suffix and not os.path.lexists(path)):
+        raise VehicleError(
+            f"unknown vehicle preset {text!r}; allowed: {', '.join(sorted(PRESETS))} "
+            f"(two-contact), {', '.join(preset_names())} (whole vehicles), or a TOML file"
+        )
+    data = _read_toml(path)
     table = data.get("vehicle")
     return isinstance(table, dict) and ("body" in table or "axle" in table)
 
 
 def loads(text: str, where: str = "vehicle") -> WholeVehicle:
     """Parse a whole vehicle from TOML text (`where` names it in errors)."""
+    from pitchroll.filecheck import MAX_TOML_NESTING, _nesting
+
+    deepest = _nesting(text)
+    if deepest > MAX_TOML_NESTING:
+        raise VehicleError(f"{where}: arrays or inline tables nested {deepest} deep; a "
+                           f"vehicle TOML file allows at most {MAX_TOML_NESTING}")
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as exc:
         raise VehicleError(f"{where}: not a valid TOML vehicle file ({exc})") from None
     return _from_document(data, where)

@@ -83,3 +83,99 @@ def check_text_head(p: Path, head: bytes, what: str) -> bytes:
     return head
 
 
+
+
+#: Deepest nesting of arrays and inline tables accepted in a TOML file [-]: far more than any
+#: vehicle or fleet file needs (2), far less than what overflows the parser's recursion.
+MAX_TOML_NESTING = 32
+
+
+def _nesting(text: str) -> int:
+    """The deepest nesting of ``[`` / ``{`` outside strings and comments (an upper bound of
+    the TOML document's nesting; table headers ``[[a.b]]`` count 2)."""
+    depth = deepest = 0
+    quote = ""
+    i, n = 0, len(text)
+    while i < n:
+        ch = text[i]
+        if quote:
+            if ch == "\\" and quote in ('"', '"""'):
+                i += 2
+                continue
+            if text.startswith(quote, i):
+                i += len(quote)
+                quote = ""
+                continue
+            if ch == "\n" and len(quote) == 1:
+                quote = ""  # an unterminated one-line string: tomllib will say so
+        elif ch == "#":
+            end = text.find("\n", i)
+            i = n if end < 0 else end
+            continue
+        elif ch in "\"'":
+            quote = ch * 3 if text.startswith(ch * 3, i) else ch
+            i += len(quote)
+            continue
+        elif ch in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch in "]}":
+            depth = max(depth - 1, 0)
+        i += 1
+    return deepest
+
+
+def read_toml(p: Path, what: str, error: type[Exception]) -> dict[str, object]:
+    """Read a TOML file (a vehicle or a fleet) through the checks every reader makes.
+
+    Only a regular file of at most :data:`pitchroll.limits.MAX_TOML_BYTES`; UTF-8 text, with
+    or without a byte-order mark (UTF-16/UTF-32 and binary data are named as such); nesting
+    of at most :data:`MAX_TOML_NESTING` arrays or inline tables (deeper nesting overflows
+    Python's TOML parser). Every failure is one line of `error` naming the file.
+
+    Parameters
+    ----------
+    p : Path
+        The file.
+    what : str
+        What it should be, for messages (``"vehicle"`` or ``"fleet"``).
+    error : type
+        The exception raised (:class:`pitchroll.errors.VehicleError` for vehicles and fleets).
+    """
+    import tomllib
+
+    from pitchroll.limits import MAX_TOML_BYTES
+
+    check_regular_file(p, f"{what} TOML", error, MAX_TOML_BYTES)
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise error(f"{p}: cannot read {what} file ({exc.strerror})") from None
+    try:
+        check_text_head(p, raw[:8192], f"a {what} TOML file")  # UTF-16/32, binary: named
+    except ProfileError as exc:
+        raise error(str(exc)) from None
+    if raw.startswith(codecs.BOM_UTF8):  # Windows editors write one: accepted
+        raw = raw[len(codecs.BOM_UTF8):]
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise error(
+            f"{p}, line {line}: byte 0x{raw[exc.start]:02x} is not UTF-8; save the {what} "
+            "TOML file as UTF-8"
+        ) from None
+    deepest = _nesting(text)
+    if deepest > MAX_TOML_NESTING:
+        raise error(
+            f"{p}: arrays or inline tables nested {deepest} deep; a {what} TOML file allows at "
+            f"most {MAX_TOML_NESTING}"
+        )
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        first = str(exc).splitlines()[0] if str(exc) else "invalid TOML"
+        raise error(f"{p}: not a valid TOML {what} file ({first})") from None
+    except RecursionError:  # pragma: no cover - the nesting check comes first
+        raise error(f"{p}: nested too deeply to read as a {what} TOML file") from None
+    return data

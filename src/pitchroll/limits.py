@@ -58,3 +58,16 @@ def check_grid(n: float, what: str = "the sweep grid") -> int:
             f"{what} has {n:.3g} points; the limit is {MAX_GRID_POINTS} points in all"
         )
     return int(n)
+
+
+#: Axles of one whole vehicle [-]: the longest road trains and modular heavy-haul trailers
+#: have a few dozen axle lines; each axle adds one or two wheels to every solve.
+MAX_AXLES = 100
+#: Bodies (and, separately, load-sharing groups) of one whole vehicle [-].
+MAX_BODIES = 50
+#: Largest x of a whole vehicle's axles, bodies, groups and hitches [m] (x is measured behind
+#: axle 1): road trains are at most about 55 m long.
+MAX_VEHICLE_LENGTH_M = 100.0
+#: Smallest distance between consecutive axles of a whole vehicle [m]: closer, two wheels of
+#: road-vehicle size (0.3 m and more across) would overlap.
+MIN_AXLE_SPACING_M = 0.3

@@ -24,9 +24,52 @@ def parse_sets(items: tuple[str, ...]) -> dict[str, list[float]]:
                 f"--set {item!r}: expected FIELD=VALUES, e.g. axle.3.suspension_stiffness="
                 "4e5:1.2e6:5 or body.2.mass=20000,30000"
             )
-        name, spec = item.split("=", 1)
-        grid[name.strip()] = range_values(spec, f"--set {name.strip()}")
+        name, spec = (part.strip() for part in item.split("=", 1))
+        if not name:
+            raise OptionError(f"--set {item!r}: the FIELD before '=' is empty")
+        if name in grid:
+            raise OptionError(f"--set {name}: given twice; give all its values once "
+                              "(V1,V2,... or START:STOP:N)")
+        last = name.split(".")[-1]
+        if last in STRUCTURAL_FIELDS:
+            raise OptionError(
+                f"--set {name}: '{last}' is part of the vehicle's structure, not a number to "
+                "sweep; sweep masses, inertias, stiffnesses, damping, x, tire_footprint or "
+                "track_width"
+            )
+        grid[name] = range_values(spec, f"--set {name}")
     return grid
+
+
+#: Fields that --set cannot sweep: names, references between tables, the number of wheel
+#: paths (a sweep runs one vehicle structure through one batched solve).
+STRUCTURAL_FIELDS = frozenset({"name", "body", "hitch", "wheel_paths"})
+
+
+def check_grid_values(desc: Any, grid: dict[str, list[float]], n_other: int) -> None:
+    """Refuse a grid of more than :data:`pitchroll.limits.MAX_GRID_POINTS` points (with the
+    `n_other` speeds x profiles) and any value the vehicle does not take, before any work:
+    every value through :meth:`WholeVehicle.with_values`, each axis' ends assembled too
+    (static loads > 0, plausible natural frequencies)."""
+    import math
+
+    from pitchroll.assembly import assemble
+    from pitchroll.errors import VehicleError
+    from pitchroll.limits import check_grid
+
+    sizes = [len(v) for v in grid.values()]
+    check_grid(float(math.prod(sizes)) * max(n_other, 1),
+               "the sweep grid (--set values x speeds x profiles)")
+    for name, values in grid.items():
+        ends = {0, len(values) - 1}
+        for i, value in enumerate(values):
+            try:
+                changed = desc.with_values({name: value})
+                if i in ends:
+                    assemble(changed)
+            except VehicleError as exc:
+                text = str(exc).removeprefix("vehicle: ")
+                raise OptionError(f"--set {name}={value:g}: {text}") from None
 
 
 def run(
@@ -45,7 +88,6 @@ def run(
     from pitchroll import multibody
     from pitchroll.assembly import load_whole_vehicle
     from pitchroll.commands._common import emit_json, read_profile_file
-    from pitchroll.errors import VehicleError
     from pitchroll.export import atomic_path, check_outputs
 
     grid = parse_sets(sets)
@@ -53,11 +95,7 @@ def run(
         raise OptionError(f"--out {out_path}: a whole-vehicle sweep writes .csv or .nc")
     check_outputs([("--out", out_path)], inputs=profiles)
     desc = load_whole_vehicle(vehicle_spec)
-    for name, values in grid.items():  # every value checked before any work
-        try:
-            desc.with_values({name: values[0]})
-        except VehicleError as exc:
-            raise OptionError(f"--set {name}: {str(exc).removeprefix('vehicle: ')}") from None
+    check_grid_values(desc, grid, len(speeds_m_s) * len(profiles))  # before any work
     ctx = click.get_current_context(silent=True)
     footprint = ctx.meta.get("pitchroll.footprint") if ctx is not None else None
     rows: list[dict[str, Any]] = []

@@ -30,7 +30,8 @@ class _Group(click.Group):
             code = run(args, prog_name, complete_var, standalone_mode=False, **extra)
         except click.UsageError as exc:
             where = f" (see '{exc.ctx.command_path} --help')" if exc.ctx is not None else ""
-            click.echo(f"pitchroll: error: {exc.format_message()}{where}", err=True)
+            click.echo(f"pitchroll: error: {' '.join(exc.format_message().split())}{where}",
+                       err=True)
             sys.exit(2)
         except click.ClickException as exc:
             click.echo(f"pitchroll: error: {exc.format_message()}", err=True)

@@ -7,7 +7,6 @@ are given with each field. Pairs are ``(contact 1, contact 2)``.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any, Literal
@@ -303,20 +302,11 @@ def load_vehicle(path_or_preset: str | Path) -> Vehicle:
         return preset(text_name)
     if not path.suffix and not path.exists():
         return preset(text_name)
-    from pitchroll.filecheck import check_regular_file
-    from pitchroll.limits import MAX_TOML_BYTES
+    from pitchroll.filecheck import read_toml
 
-    # stat only: a FIFO or device is refused at once, a huge file before it is read
-    check_regular_file(path, "vehicle TOML", VehicleError, MAX_TOML_BYTES)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise VehicleError(f"{path}: cannot read vehicle file ({exc.strerror})") from None
-    try:
-        data = tomllib.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else "not UTF-8"
-        raise VehicleError(f"{path}: not a valid TOML vehicle file ({first})") from None
+    # a FIFO or device refused at once, a huge file before it is read, a byte-order mark
+    # accepted, deep nesting refused before the parser overflows
+    data = read_toml(path, "vehicle", VehicleError)
     table = data.get("vehicle")
     if not isinstance(table, dict):
         raise VehicleError(f"{path}: missing the [vehicle] table")

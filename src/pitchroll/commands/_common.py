@@ -15,7 +15,7 @@ import click
 
 from pitchroll.conditioning import DEFAULT_SPIKES
 from pitchroll.errors import OptionError, PitchrollError
-from pitchroll.numbers import NUMBER
+from pitchroll.numbers import NUMBER, parse_number
 from pitchroll.profile import GLITCH_DETECTOR
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -66,6 +66,13 @@ def handle_errors(func: F) -> F:
         except MemoryError:
             fail("out of memory: the input is too large for this machine (see "
                  "pitchroll.limits for the sizes pitchroll accepts)")
+        except RecursionError:
+            fail("the input is nested too deeply to read (a recursive or hostile file)")
+        except ValueError as exc:
+            if "not JSON compliant" not in str(exc):  # json.dumps(..., allow_nan=False)
+                raise
+            fail("the result holds a value that is not a finite number (NaN or infinity); "
+                 "it was not written")
         except KeyboardInterrupt:
             click.echo("pitchroll: interrupted", err=True)
             sys.exit(130)
@@ -343,7 +350,7 @@ def _remember_offsets(ctx: click.Context, param: click.Parameter, value: str | N
     if value is None:
         return
     try:
-        left, right = (float(v) for v in value.split(","))
+        left, right = (parse_number(v, "--crg-offsets") for v in value.split(","))
     except ValueError:
         raise click.BadParameter(
             f"expected LEFT,RIGHT lateral offsets in m, e.g. 0.9,-0.9; got {value!r}"
@@ -366,7 +373,7 @@ def _remember_window(ctx: click.Context, param: click.Parameter, value: str | No
     if value is None:
         return
     try:
-        number = float(value)
+        number = parse_number(value, f"--{param.name}")
     except ValueError:
         number = math.nan
     if not math.isfinite(number):

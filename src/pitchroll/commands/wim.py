@@ -45,6 +45,9 @@ def command(profile: str, at_m: float, fleet_path: str | None, half_width_m: flo
         raise OptionError(f"option --out: {out_path} must be a .csv file name")
     if plot_path is not None and not plot_path.lower().endswith(".png"):
         raise OptionError(f"option --plot: {plot_path} must be a .png file name")
+    from pitchroll.export import check_outputs  # an output onto an input: refused first
+
+    check_outputs([("--out", out_path), ("--plot", plot_path)], [profile, fleet_path or profile])
     road = read_profile_file(profile, units)
     fleet = fl.load_fleet(fleet_path or fl.example_fleet_path(road.n_tracks))
     run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_from_context(),

@@ -10,7 +10,8 @@ subprocess: everything is imported first, the peak-RSS counter is reset
 where sample bytes = samples x tracks x 8 (the float64 elevations the profile holds: 64 MiB
 at 2^22). Measured: ``read`` (``pitchroll.io.read_profile``, the streaming reader),
 ``read+spectral`` (read, then ``spectral.analyze`` with the axle model at 80 km/h, no force
-histories, as ``pitchroll analyze`` runs it), with ``--time-domain`` also
+histories, as ``pitchroll analyze`` runs it; the default closed boundary), ``read+lead-in``
+(the same with ``boundary="lead-in"``), with ``--time-domain`` also
 ``read+time-domain`` (``timedomain.simulate``), and ``old-read`` (the reader before the
 streaming one, kept here in a few lines as the baseline: the whole file in memory, split
 into lines, ``np.loadtxt``). The target of issue 14 is <= 4x for read+spectral.
@@ -32,7 +33,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-MODES = ("old-read", "read", "read+spectral")
+MODES = ("old-read", "read", "read+spectral", "read+lead-in")
 #: With --time-domain (slow: minutes at 2^22).
 TIME_DOMAIN = "read+time-domain"
 
@@ -73,6 +74,8 @@ def child(mode: str, path: Path) -> None:
     prof = old_read(path) if mode == "old-read" else read_profile(path)
     if mode == "read+spectral":
         spectral.analyze(prof, vehicle, "axle", 80 / 3.6, histories=False)
+    elif mode == "read+lead-in":
+        spectral.analyze(prof, vehicle, "axle", 80 / 3.6, histories=False, boundary="lead-in")
     elif mode == TIME_DOMAIN:
         timedomain.simulate(prof, vehicle, "axle", 80 / 3.6)
     seconds = time.perf_counter() - t0
@@ -128,8 +131,10 @@ def main() -> None:
                 ratios[mode] = peak / (n * tracks * 8)
                 print(f"  {mode:16s} peak {peak / 2**20:7.0f} MiB = {ratios[mode]:5.2f} x sample "
                       f"bytes  ({seconds:.2f} s)")
-            verdict = "meets" if ratios["read+spectral"] <= 4 else "misses"
-            print(f"  read+spectral {verdict} the 4x target; old reader / new reader memory "
+            verdict = ("meets" if max(ratios["read+spectral"], ratios["read+lead-in"]) <= 4
+                       else "misses")
+            print(f"  read+spectral (both boundaries) {verdict} the 4x target; "
+                  "old reader / new reader memory "
                   f"{ratios['old-read'] / ratios['read']:.1f}x")
             new, old = read_times(path)
             print(f"  read time: new {new:.3f} s, old {old:.3f} s, old / new {old / new:.1f}x")

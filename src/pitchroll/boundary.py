@@ -74,6 +74,8 @@ SLOPE_BASE_M = 2.0
 #: on the speed only (not on the vehicle, unless its response outlasts this) keeps the
 #: transform length, and so every bit of the result, the same across a parameter sweep.
 PAD_TIME_S = 60.0
+#: Samples per chunk of the element-wise conditioning steps (bounds their temporaries).
+CHUNK_SAMPLES = 1 << 16
 
 
 @dataclass(frozen=True)
@@ -98,6 +100,13 @@ class Setup:
         Index of the first sample that enters the statistics.
     steps : tuple of str
         The conditioning applied (for the result's metadata).
+    source : str
+        The profile's source (for messages).
+    workspace : ndarray, shape (n_inputs, m), optional
+        The buffer whose first ``n`` columns are `tracks` (a view of it), ``m`` even with
+        room after the record: :func:`pitchroll.spectral.road_spectrum` may transform the
+        tracks in place there (``overwrite=True``), so that the spectrum takes no second
+        track-sized array. None when the tracks are the profile's own (``periodic``).
     """
 
     tracks: NDArray[np.float64]
@@ -110,6 +119,7 @@ class Setup:
     first_sample: int
     steps: tuple[str, ...]
     source: str
+    workspace: NDArray[np.float64] | None = None
 
     @property
     def n_samples(self) -> int:
@@ -189,8 +199,12 @@ def setup(
     spacing_m: float | None = None,
     boundary: str = DEFAULT_BOUNDARY,
     lead_in_m: float | None = None,
+    room_samples: int = 0,
 ) -> Setup:
-    """Validate options and condition the profile's tracks for `boundary`."""
+    """Validate options and condition the profile's tracks for `boundary`.
+
+    `room_samples`: see :func:`condition`.
+    """
     check_options(model, boundary, speed_m_s, spacing_m)
     check_lead_in(boundary, lead_in_m)
     check_vehicle(vehicle, model)
@@ -213,7 +227,7 @@ def setup(
         else:
             lead = float(lead_in_m)
     return condition(profile, tracks, model=model, boundary=boundary, lead_m=lead,
-                     spacing_m=spacing_m)
+                     spacing_m=spacing_m, room_samples=room_samples)
 
 
 def setup_time_domain(
@@ -258,6 +272,7 @@ def condition(
     boundary: str,
     lead_m: float = 0.0,
     spacing_m: float | None = None,
+    room_samples: int = 0,
 ) -> Setup:
     """Condition the input `tracks` (rows of ``profile.elevation_m``) for `boundary`.
 
@@ -275,15 +290,38 @@ def condition(
         For ``lead-in``: the distance excluded from the statistics [m].
     spacing_m : float, optional
         Recorded in the set-up (bicycle model).
+    room_samples : int
+        For ``lead-in``: samples per row the conditioned tracks' buffer holds at least
+        (the transform length + 2 of an in-place spectrum; ``closed`` has that room
+        by construction). The conditioned tracks are written row by row into the
+        set-up's `workspace`: one track-sized copy in all, no temporaries of its size.
     """
     steps: list[str] = []
     first = 0
     lead = 0.0
+    workspace = None
+    n = profile.n_samples
     if boundary == "lead-in":
-        x = profile.distance_m - profile.distance_m.mean()
-        slope = (tracks - tracks.mean(axis=1, keepdims=True)) @ x / (x @ x)
-        detrended = tracks - tracks.mean(axis=1, keepdims=True) - slope[:, None] * x[None, :]
-        tracks = detrended - detrended[:, :1]
+        # row by row into the workspace: the working set is the copy and one track
+        workspace = np.empty((tracks.shape[0], _even(max(n, room_samples))))
+        # the stations about their mean, chunk by chunk (x_k - mean x = dx (k - (n-1)/2))
+        chunks = [(a, min(a + CHUNK_SAMPLES, n)) for a in range(0, n, CHUNK_SAMPLES)]
+
+        def centred(a: int, b: int) -> NDArray[np.float64]:
+            return profile.dx_m * (np.arange(a, b) - 0.5 * (n - 1))
+
+        xx = sum(float(np.square(centred(a, b)).sum()) for a, b in chunks)
+        for row, track in zip(workspace, tracks, strict=True):
+            z = row[:n]
+            z[:] = track
+            z -= z.mean()
+            # (einsum, not BLAS: a threaded BLAS is slow on vectors this short)
+            slope = sum(float(np.einsum("i,i->", z[a:b], centred(a, b)))
+                        for a, b in chunks) / xx
+            first_value = z[0] - slope * float(centred(0, 1)[0])
+            for a, b in chunks:
+                z[a:b] -= slope * centred(a, b) + first_value
+        tracks = workspace[:, :n]
         steps.append("grade removed (least-squares line per track)")
         steps.append("offset to start at 0 (vehicle starts in static equilibrium)")
         lead = float(lead_m)
@@ -300,18 +338,17 @@ def condition(
         # the grade as the line through the end samples: the two ends the crossfade joins
         # then lie at the same level
         # (row by row, in place: the working set stays one copy of the tracks)
-        n = profile.n_samples
-        s = np.arange(n, dtype=float)
-        s /= n - 1
-        detrended = np.array(tracks, dtype=float)
+        workspace = np.empty((tracks.shape[0], _even(n)))
+        detrended = workspace[:, :n]
+        detrended[:] = tracks
         for row in detrended:
             start, rise = row[0], row[-1] - row[0]
-            row -= start
-            row -= rise * s
-        del s
+            for a in range(0, n, CHUNK_SAMPLES):
+                b = min(a + CHUNK_SAMPLES, n)
+                row[a:b] -= start + rise * (np.arange(a, b) / (n - 1))
         want = min(CLOSURE_M, CLOSURE_FRACTION * profile.length_m)
         n_min = max(8, int(round(want / profile.dx_m)))
-        loop = _smooth_length_below(n - n_min)  # a fast transform size
+        loop = _smooth_length_below(n - n_min)  # a fast, even transform size
         n_fade = n - loop
         if n_fade > n // 4:
             raise ProfileError(
@@ -338,7 +375,23 @@ def condition(
         first_sample=first,
         steps=tuple(steps),
         source=profile.source,
+        workspace=workspace,
     )
+
+
+def _even(n: int) -> int:
+    """`n` rounded up to an even number."""
+    return n + (n & 1)
+
+
+def transform_length(n_samples: int, pad_samples: int) -> int:
+    """The transform length of a ``lead-in`` road: `n_samples` of track and at least
+    `pad_samples` (and 8) of return to zero and flat road, rounded up to an even fast
+    size (twice a 5-smooth number, so that the spectrum fits in place of the record:
+    :mod:`pitchroll.realfft`). One definition for every solver that mirrors the spectral
+    solver's road (:mod:`pitchroll.spectral`, :mod:`pitchroll.nonlinear`)."""
+    total = n_samples + max(pad_samples, 8)
+    return 2 * _fast_length((total + 1) // 2)
 
 
 def _fast_length(n: int) -> int:
@@ -362,8 +415,14 @@ def _fast_length(n: int) -> int:
 
 
 def _smooth_length_below(n: int) -> int:
-    """The largest 11-smooth length <= n: pocketfft's own radices (2, 3, 4, 5, 7, 11), so a
-    fast transform size; dense enough to lie within about 1 % of n."""
+    """The largest even 11-smooth length <= n: pocketfft's own radices (2, 3, 4, 5, 7, 11),
+    so a fast transform size; dense enough to lie within about 1 % of n. Even, so that the
+    loop's spectrum fits in place of the loop (:mod:`pitchroll.realfft`)."""
+    return 2 * _smooth_below(n // 2)
+
+
+def _smooth_below(n: int) -> int:
+    """The largest 11-smooth length <= n."""
     best = 1
     p11 = 1
     while p11 <= n:
@@ -421,14 +480,22 @@ def extend(tracks: NDArray[np.float64], n_total: int, dx_m: float) -> NDArray[np
     spectral method's band-limited road does not ring at the end of the data.
     """
     n = tracks.shape[1]
-    out = np.zeros((tracks.shape[0], n_total))
+    out = np.empty((tracks.shape[0], n_total))
     out[:, :n] = tracks
+    for row in out:
+        extend_in_place(row, n, n_total, dx_m)
+    return out
+
+
+def extend_in_place(row: NDArray[np.float64], n: int, n_total: int, dx_m: float) -> None:
+    """:func:`extend` for one track held in ``row[:n]``: ``row[n:n_total]`` becomes the
+    return to zero and the zeros."""
     n_ramp = max(4, int(round(RAMP_M / dx_m)))
     n_ramp = min(n_ramp, n_total - n)
     length = (n_ramp + 1) * dx_m
     s = np.arange(1, n_ramp + 1) / (n_ramp + 1)
-    slope = (tracks[:, -1] - tracks[:, -2]) / dx_m
+    slope = (row[n - 1] - row[n - 2]) / dx_m
     h00 = 2 * s**3 - 3 * s**2 + 1
     h10 = s**3 - 2 * s**2 + s
-    out[:, n : n + n_ramp] = tracks[:, -1:] * h00 + (slope * length)[:, None] * h10
-    return out
+    row[n : n + n_ramp] = row[n - 1] * h00 + (slope * length) * h10
+    row[n + n_ramp : n_total] = 0.0

@@ -863,7 +863,7 @@ def simulate(
     tracks = st.tracks
     if not st.periodic:
         pad = bnd.pad_samples([vehicle], model, speed_m_s, st.dx_m)
-        n_ext = _fft_length(st.n_samples + max(pad, 8))
+        n_ext = bnd.transform_length(st.n_samples, pad)
         tracks = bnd.extend(st.tracks, n_ext, st.dx_m)
     sol = solve(
         system, tracks, st.dx_m, speed_m_s, contact_track=track, contact_offset_m=offset,
@@ -925,7 +925,7 @@ def simulate_vehicle(
     tracks = st.tracks
     if not st.periodic:
         pad = mb.pad_samples([v], speed_m_s, st.dx_m)
-        tracks = bnd.extend(st.tracks, _fft_length(st.n_samples + max(pad, 8)), st.dx_m)
+        tracks = bnd.extend(st.tracks, bnd.transform_length(st.n_samples, pad), st.dx_m)
     sol = solve(
         system, tracks, st.dx_m, speed_m_s,
         contact_track=np.asarray(v.wheel_track, dtype=int) - 1,
@@ -938,11 +938,6 @@ def simulate_vehicle(
     return _result(st, v, system, speed_m_s, sol, feet, profile.history, histories, contacts)
 
 
-def _fft_length(n: int) -> int:
-    """The spectral solver's padded transform length (scipy's next fast length)."""
-    from scipy.fft import next_fast_len
-
-    return int(next_fast_len(n, real=True))
 
 
 def _result(

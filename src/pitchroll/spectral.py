@@ -17,7 +17,10 @@ after the lead-in. In both, the Nyquist component of an even-length record is
 left out: a sampled cosine at Nyquist has no defined phase or derivative.
 
 Transforms use ``numpy.fft`` (pocketfft); the padded length for ``lead-in`` is
-rounded up with ``scipy.fft.next_fast_len``.
+rounded up to an even fast size (:func:`pitchroll.boundary.transform_length`).
+:func:`analyze` transforms the conditioned tracks in their own buffer and the force
+spectra back in theirs (:mod:`pitchroll.realfft`): its working set is the profile, one
+track-sized buffer and the FFT's scratch.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from numpy.typing import NDArray
 from pitchroll import boundary as bnd
 from pitchroll.model import ModelParameters, axle_response, quarter_response
 from pitchroll.profile import RoadProfile
+from pitchroll.realfft import irfft_inplace, rfft_inplace
 from pitchroll.result import Result
 from pitchroll.tire import footprint_factor
 from pitchroll.vehicle import Vehicle
@@ -64,7 +68,8 @@ class RoadSpectrum:
         return self.setup.n_samples
 
 
-def road_spectrum(setup: bnd.Setup, pad_samples: int = 0) -> RoadSpectrum:
+def road_spectrum(setup: bnd.Setup, pad_samples: int = 0, *,
+                  overwrite: bool = False) -> RoadSpectrum:
     """Transform the conditioned tracks once.
 
     Parameters
@@ -74,21 +79,32 @@ def road_spectrum(setup: bnd.Setup, pad_samples: int = 0) -> RoadSpectrum:
     pad_samples : int
         For ``lead-in``: samples of return-to-zero and flat road appended
         (:func:`pitchroll.boundary.pad_samples`); the transform length is rounded up
-        to a fast FFT size. Ignored for ``periodic``.
+        to an even fast FFT size (:func:`pitchroll.boundary.transform_length`). Ignored
+        for ``periodic``.
+    overwrite : bool
+        Transform the tracks in place in the set-up's workspace when it has the room
+        (:mod:`pitchroll.realfft`): the spectrum then takes no memory of its own, and the
+        set-up's tracks are gone (the returned spectrum's set-up keeps only their shape).
     """
     n = setup.n_samples
-    if setup.periodic:
-        n_fft = n
-        tracks = setup.tracks
+    n_fft = n if setup.periodic else bnd.transform_length(n, pad_samples)
+    work = setup.workspace
+    if (overwrite and work is not None and n_fft % 2 == 0 and work.shape[1] >= n_fft + 2
+            and work.flags.c_contiguous and work.flags.writeable):
+        for row in work:
+            if not setup.periodic:
+                bnd.extend_in_place(row, n, n_fft, setup.dx_m)
+            rfft_inplace(row, n_fft)
+        spectra = work.view(np.complex128)[:, : n_fft // 2 + 1]
+        setup = replace(setup, tracks=np.broadcast_to(np.float64(0.0), setup.tracks.shape),
+                        workspace=None)
     else:
-        from scipy.fft import next_fast_len
-
-        n_fft = next_fast_len(n + max(pad_samples, 8), real=True)
-        tracks = bnd.extend(setup.tracks, n_fft, setup.dx_m)
-    # row by row into one array: the transform's working set is one row, not all tracks
-    spectra = np.empty((tracks.shape[0], n_fft // 2 + 1), dtype=complex)
-    for i, row in enumerate(tracks):
-        spectra[i] = np.fft.rfft(row)
+        tracks = setup.tracks if setup.periodic else bnd.extend(setup.tracks, n_fft,
+                                                                setup.dx_m)
+        # row by row into one array: the transform's working set is one row, not all tracks
+        spectra = np.empty((tracks.shape[0], n_fft // 2 + 1), dtype=complex)
+        for i, row in enumerate(tracks):
+            spectra[i] = np.fft.rfft(row)
     if n_fft % 2 == 0:
         spectra[:, -1] = 0.0  # Nyquist component left out (see module docstring)
     kappa = np.asarray(2.0 * np.pi * np.arange(spectra.shape[-1]) / (n_fft * setup.dx_m),
@@ -218,22 +234,10 @@ def statistics(
     force_std_N, rate_std_N_per_s : ndarray, shape forces.shape[:-1]
     force_N, rate_N_per_s : ndarray or None, shape (..., n_window)
     """
-    omega = road.kappa_rad_per_m * speed_m_s
     if road.setup.periodic and not histories:
-        n = road.n_fft
-        w = np.full(omega.shape, 2.0)
-        w[0] = 0.0  # the mean is not part of the standard deviation
-        if n % 2 == 0:
-            w[-1] = 0.0
-        f_sum = np.zeros(forces.shape[:-1])
-        r_sum = np.zeros(forces.shape[:-1])
-        w_rate = w * omega**2
-        for lo in range(0, omega.size, FREQUENCY_BLOCK):  # in blocks: no full-length |F_k|^2
-            part = forces[..., lo : lo + FREQUENCY_BLOCK]
-            power = part.real**2 + part.imag**2  # |F_k|^2; |i omega F_k|^2 = omega^2 |F_k|^2
-            f_sum += power @ w[lo : lo + FREQUENCY_BLOCK]
-            r_sum += power @ w_rate[lo : lo + FREQUENCY_BLOCK]
-        return np.sqrt(f_sum) / n, np.sqrt(r_sum) / n, None, None
+        f_sum, r_sum = _parseval_sums(forces, speed_m_s, road.n_fft, road.setup.dx_m)
+        return np.sqrt(f_sum) / road.n_fft, np.sqrt(r_sum) / road.n_fft, None, None
+    omega = road.kappa_rad_per_m * speed_m_s
     rate = forces * (1j * omega)
     f_hist = np.fft.irfft(forces, n=road.n_fft, axis=-1)[..., : road.n_data]
     r_hist = np.fft.irfft(rate, n=road.n_fft, axis=-1)[..., : road.n_data]
@@ -245,6 +249,114 @@ def statistics(
     if histories:
         return f_std, r_std, f_hist, r_hist
     return f_std, r_std, None, None
+
+
+def _kappa(lo: int, hi: int, n_fft: int, dx_m: float) -> NDArray[np.float64]:
+    """Wavenumbers of bins lo..hi-1 [rad/m], the same numbers as
+    :func:`road_spectrum`'s ``kappa_rad_per_m[lo:hi]``."""
+    return np.asarray(2.0 * np.pi * np.arange(lo, hi) / (n_fft * dx_m), dtype=float)
+
+
+def _parseval_sums(forces: CArray, speed_m_s: float, n_fft: int, dx_m: float
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``n^2 var F`` and ``n^2 var dF/dt`` of periodic records by Parseval, in blocks of
+    frequencies (no full-length temporaries): weight 2 on every bin but the mean and,
+    for an even record, Nyquist; ``|i omega F_k|^2 = omega^2 |F_k|^2``."""
+    n_freq = forces.shape[-1]
+    f_sum = np.zeros(forces.shape[:-1])
+    r_sum = np.zeros(forces.shape[:-1])
+    for lo in range(0, n_freq, FREQUENCY_BLOCK):
+        hi = min(lo + FREQUENCY_BLOCK, n_freq)
+        w = np.full(hi - lo, 2.0)
+        if lo == 0:
+            w[0] = 0.0  # the mean is not part of the standard deviation
+        if hi == n_freq and n_fft % 2 == 0:
+            w[-1] = 0.0
+        omega = _kappa(lo, hi, n_fft, dx_m) * speed_m_s
+        part = forces[..., lo:hi]
+        power = part.real**2 + part.imag**2
+        f_sum += power @ w
+        r_sum += power @ (w * omega**2)
+    return f_sum, r_sum
+
+
+def _std(x: NDArray[np.float64]) -> float:
+    """``numpy.std(x)`` (two passes, mean first) in chunks: no temporary of x's size."""
+    mean = float(x.mean())
+    total = 0.0
+    for lo in range(0, x.size, FREQUENCY_BLOCK):
+        part = x[lo : lo + FREQUENCY_BLOCK] - mean
+        total += float(np.einsum("i,i->", part, part))  # not BLAS: slow on small vectors
+    return float(np.sqrt(total / x.size))
+
+
+def window_statistics(
+    forces: CArray,
+    speed_m_s: float,
+    static_load_N: NDArray[np.float64],
+    *,
+    n_fft: int,
+    n_data: int,
+    dx_m: float,
+    periodic: bool,
+    first_sample: int,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`statistics` without histories, and the lift-off check, in the least memory:
+    the force spectra are consumed (each contact's is transformed back in place), and
+    nothing else of the road spectrum is needed (pass its numbers, not the object, so
+    that the caller can let go of it first).
+
+    Parameters
+    ----------
+    forces : ndarray, shape (n_contacts, n_freq), complex
+        From :func:`force_spectra`; overwritten.
+    speed_m_s : float
+        Speed [m/s].
+    static_load_N : ndarray, shape (n_contacts,)
+        Static load per contact [N].
+    n_fft, n_data : int
+        The road spectrum's transform length and samples of measured road.
+    dx_m : float
+        Sample spacing [m].
+    periodic : bool
+        The road is one period (Parseval applies); else the lead-in window.
+    first_sample : int
+        First measured sample inside the statistics window.
+
+    Returns
+    -------
+    force_std_N, rate_std_N_per_s : ndarray, shape (n_contacts,)
+    lift_off_fraction : ndarray, shape (n_contacts,)
+        Share of the window in which static + dynamic force is <= 0 [-].
+    """
+    if periodic:
+        f_sum, r_sum = _parseval_sums(forces, speed_m_s, n_fft, dx_m)
+        f_std, r_std = np.sqrt(f_sum) / n_fft, np.sqrt(r_sum) / n_fft
+    else:
+        f_std = np.empty(forces.shape[0])
+        r_std = np.empty(forces.shape[0])
+    lift = np.empty(forces.shape[0])
+    for c, row in enumerate(forces):
+        lean = n_fft % 2 == 0 and row.flags.c_contiguous and row.flags.writeable
+        history = irfft_inplace(row, n_fft) if lean else np.fft.irfft(row, n=n_fft)
+        window = history[first_sample:n_data]
+        lift[c] = np.count_nonzero(window <= -static_load_N[c]) / window.size
+        if periodic:
+            continue
+        f_std[c] = _std(window)
+        # the rate: i omega F_k. Lean, the force history goes forward again in its place
+        # (rounding only: tests/test_realfft.py), else from a copy of the spectrum.
+        spectrum = rfft_inplace(row.view(np.float64), n_fft) if lean else row
+        if lean:
+            spectrum[-1] = 0.0  # the Nyquist bin stays left out, as in the road spectrum
+        rate = spectrum if lean else np.empty(row.size, dtype=complex)
+        for lo in range(0, row.size, FREQUENCY_BLOCK):
+            hi = min(lo + FREQUENCY_BLOCK, row.size)
+            np.multiply(spectrum[lo:hi], 1j * (_kappa(lo, hi, n_fft, dx_m) * speed_m_s),
+                        out=rate[lo:hi])
+        rate_history = irfft_inplace(rate, n_fft) if lean else np.fft.irfft(rate, n=n_fft)
+        r_std[c] = _std(rate_history[first_sample:n_data])
+    return f_std, r_std, lift
 
 
 def analyze(
@@ -291,32 +403,35 @@ def analyze(
         warned about (:mod:`pitchroll.warn`) and recorded in ``warnings``.
     """
     vehicle = with_footprint(vehicle, footprint_m)
+    pad = room = 0
+    if boundary == "lead-in":  # the transform's length first, for room in the set-up
+        bnd.check_options(model, boundary, speed_m_s, spacing_m)
+        bnd.check_vehicle(vehicle, model)
+        pad = bnd.pad_samples([vehicle], model, speed_m_s, profile.dx_m)
+        room = bnd.transform_length(profile.n_samples, pad) + 2
     st = bnd.setup(
         profile, vehicle, model, speed_m_s, spacing_m=spacing_m, boundary=boundary,
-        lead_in_m=lead_in_m,
+        lead_in_m=lead_in_m, room_samples=room,
     )
-    pad = 0
-    if st.boundary == "lead-in":
-        pad = bnd.pad_samples([vehicle], model, speed_m_s, st.dx_m)
-    road = road_spectrum(st, pad)
-    # the conditioned tracks are not needed after the transform (only their shape is)
-    st = replace(st, tracks=np.broadcast_to(np.float64(0.0), st.tracks.shape))
-    road = replace(road, setup=st)
+    # the conditioned tracks are not needed after the transform: it is done in their place
+    road = road_spectrum(st, pad, overwrite=True)
+    st = road.setup
     n_contacts = 1 if model == "quarter" else 2
     # the road spectrum is not used again: the force spectra overwrite it when shapes match
     forces = force_spectra(road, ModelParameters.from_vehicle(vehicle), speed_m_s, spacing_m,
                            out=road.spectra if road.spectra.shape[0] == n_contacts else None)
-    f_std, r_std, f_hist, r_hist = statistics(
-        road, forces, speed_m_s, st.first_sample, histories=histories
-    )
     lift = None
-    if f_hist is None:  # the lift-off check needs the force over the window, contact by contact
-        static = np.asarray(vehicle.static_loads(st.model), dtype=float)  # type: ignore[arg-type,type-var]
-        lift = np.empty(static.size)
-        for c in range(static.size):
-            window = np.fft.irfft(forces[c], n=road.n_fft)[st.first_sample : road.n_data]
-            window += static[c]
-            lift[c] = np.count_nonzero(window <= 0.0) / window.size
+    if histories:
+        f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, st.first_sample,
+                                                  histories=True)
+    else:
+        static = np.asarray(vehicle.static_loads(st.model), dtype=np.float64)  # type: ignore[arg-type]
+        f_hist = r_hist = None
+        n_fft, n_data = road.n_fft, road.n_data
+        del road  # its wavenumbers are not needed: the window statistics make their own
+        f_std, r_std, lift = window_statistics(
+            forces, speed_m_s, static, n_fft=n_fft, n_data=n_data, dx_m=st.dx_m,
+            periodic=st.periodic, first_sample=st.first_sample)
     return make_result("spectral", st, vehicle, speed_m_s, f_std, r_std, f_hist, r_hist,
                        profile.history, lift_off_fraction=lift, lift_off_checked=True)
 
@@ -361,7 +476,9 @@ def make_result(
     from pitchroll.result import CONTACT_LABELS
     from pitchroll.warn import emit
 
-    x = np.asarray(st.x0_m + st.dx_m * np.arange(st.first_sample, st.n_samples), dtype=float)
+    window_m = (st.x0_m + st.dx_m * st.first_sample, st.x0_m + st.dx_m * (st.n_samples - 1))
+    x = (None if f_hist is None else  # the stations of the histories (none without them)
+         np.asarray(st.x0_m + st.dx_m * np.arange(st.first_sample, st.n_samples), dtype=float))
     static: NDArray[np.float64] = np.array(
         vehicle.static_loads(st.model), dtype=float)  # type: ignore[arg-type]
     n_contacts = static.size
@@ -396,8 +513,8 @@ def make_result(
         static_load_N=static,
         force_std_N=np.asarray(f_std, dtype=float),
         rate_std_N_per_s=np.asarray(r_std, dtype=float),
-        window_m=(float(x[0]), float(x[-1])),
-        distance_m=x if f_hist is not None else None,
+        window_m=(float(window_m[0]), float(window_m[1])),
+        distance_m=x,
         force_N=f_hist,
         rate_N_per_s=r_hist,
         source=st.source,

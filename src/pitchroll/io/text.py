@@ -11,7 +11,8 @@ scales the elevations. Irregular stations are resampled (see
 
 Reading is streamed, so memory stays a small multiple of the samples whatever the file
 size: the first 64 KiB are sniffed (encoding, header, delimiter), then the rest goes
-through pyarrow's typed CSV reader in blocks into one preallocated float64 table. Any
+through pyarrow's typed CSV reader in blocks into one preallocated float64 table (its
+buffers from malloc, given back to the system when the read is over). Any
 block pyarrow cannot take (a bad field, a ragged row, a thousands separator ...) sends the
 whole file to the careful line-by-line parser, which reports exactly what and where; both
 paths apply the same rules (ASCII decimal numbers only: ``0_0.05`` or non-ASCII digits are
@@ -339,6 +340,10 @@ def _fast_table(
     xs = np.empty(capacity)  # untouched pages cost nothing: an overestimate is free
     zs = np.empty((ncol - 1, capacity))
     n = 0
+    # every buffer of the read from malloc (pyarrow's default pool, mimalloc, would keep
+    # what it frees for later), given back to the system when the read is over
+    default_pool = pa.default_memory_pool()
+    pa.set_memory_pool(pa.system_memory_pool())
     try:
         with open(p, "rb") as fh:
             fh.seek(start)
@@ -376,10 +381,25 @@ def _fast_table(
                 n += rows
     except (pa.ArrowException, _Fallback, ValueError, OSError):
         return None
+    finally:
+        pa.set_memory_pool(default_pool)
+        _give_back_freed_memory()
     if n == 0:
         return None
     check_samples(n, f"{p}: the table", ProfileError)
     return xs[:n], _compact(zs, n)
+
+
+def _give_back_freed_memory() -> None:
+    """Return the heap's free pages to the system (glibc's ``malloc_trim``; nothing
+    elsewhere). The reader's blocks are freed by then, but glibc keeps freed heap memory
+    for later: 1 x the sample bytes at 2^20 samples (benchmarks/bench_memory.py)."""
+    import ctypes
+
+    try:
+        ctypes.CDLL(None).malloc_trim(0)  # the process's own symbols: libc's, if glibc
+    except (OSError, AttributeError):
+        pass
 
 
 def _compact(zs: NDArray[np.float64], n: int) -> NDArray[np.float64]:

@@ -1,0 +1,118 @@
+"""Real FFTs written over their own input: the memory-lean transforms of the spectral method.
+
+A real record of even length ``n = 2N`` and its half spectrum (``N + 1`` complex values,
+``n + 2`` reals) fit in the same buffer. :func:`rfft_inplace` turns the first ``n`` reals of
+a buffer of ``n + 2`` into the half spectrum, :func:`irfft_inplace` turns a half spectrum
+back into its record, both through one complex transform of length ``N`` done in place
+(numpy's pocketfft with ``out`` set to its input) and a pass that pairs bin ``k`` with bin
+``N - k``. A 2^22-sample track then needs no second track-sized array for its spectrum,
+nor the spectrum a second one for its history: the working set of the spectral solver is
+the profile, one buffer and the FFT's own scratch (issue 14, bounded memory).
+
+The split of one real transform into a half-length complex one is the textbook one
+(e.g. Press et al., *Numerical Recipes*, 3rd ed., section 12.3.2): with
+``z[m] = x[2m] + i x[2m+1]`` and ``Z = DFT_N(z)``, the transforms of the even and odd
+samples are ::
+
+    E[k] = (Z[k] + conj(Z[N - k])) / 2,    O[k] = (Z[k] - conj(Z[N - k])) / (2 i),
+
+and ``X[k] = E[k] + W^k O[k]`` with ``W = exp(-2 pi i / n)``; for the pair,
+``X[N - k] = conj(E[k] - W^k O[k])``. The inverse runs the same relations backwards. The
+results equal ``numpy.fft.rfft`` / ``irfft`` to rounding (tests/test_realfft.py); like
+``irfft``, the inverse ignores the imaginary parts of bins 0 and N.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+CArray = NDArray[np.complex128]
+
+#: Bin pairs handled per block of the pairing pass (bounds its temporaries).
+BLOCK_BINS = 1 << 16
+
+
+def _check(buffer: NDArray[np.generic], n: int, what: str) -> None:
+    if n < 2 or n % 2:
+        raise ValueError(f"{what}: the record length must be even and >= 2, got {n}")
+    if buffer.ndim != 1 or not buffer.flags.c_contiguous or not buffer.flags.writeable:
+        raise ValueError(f"{what}: the buffer must be one writeable contiguous row")
+
+
+def rfft_inplace(buffer: Array, n: int) -> CArray:
+    """The half spectrum of ``buffer[:n]``, written over `buffer`.
+
+    Parameters
+    ----------
+    buffer : ndarray of float64, shape (m,), m >= n + 2, contiguous, writeable
+        The record in its first `n` values; overwritten.
+    n : int
+        Record length, even [samples].
+
+    Returns
+    -------
+    ndarray of complex128, shape (n // 2 + 1,)
+        ``numpy.fft.rfft(record)``, a view of `buffer`.
+    """
+    _check(buffer, n, "rfft_inplace")
+    if buffer.size < n + 2:
+        raise ValueError(f"rfft_inplace: the buffer needs n + 2 = {n + 2} values, "
+                         f"has {buffer.size}")
+    half = n // 2
+    spectrum = buffer[: n + 2].view(np.complex128)
+    z = spectrum[:half]
+    np.fft.fft(z, out=z)
+    z0 = z[0]
+    spectrum[0], spectrum[half] = z0.real + z0.imag, z0.real - z0.imag
+    last = half // 2  # bins 1 .. half // 2 pair with half - 1 .. half - half // 2
+    for a in range(1, last + 1, BLOCK_BINS):
+        b = min(a + BLOCK_BINS, last + 1)
+        k = np.arange(a, b)
+        zk = spectrum[a:b].copy()
+        zj = np.conj(spectrum[half - b + 1 : half - a + 1][::-1])
+        even = 0.5 * (zk + zj)
+        odd = -0.5j * (zk - zj)
+        odd *= np.exp(-2j * np.pi / n * k)
+        spectrum[a:b] = even + odd
+        spectrum[half - b + 1 : half - a + 1] = np.conj(even - odd)[::-1]
+    return spectrum
+
+
+def irfft_inplace(spectrum: CArray, n: int) -> Array:
+    """The record of half spectrum `spectrum`, written over it.
+
+    Parameters
+    ----------
+    spectrum : ndarray of complex128, shape (n // 2 + 1,), contiguous, writeable
+        The half spectrum (as from ``numpy.fft.rfft``); overwritten.
+    n : int
+        Record length, even [samples].
+
+    Returns
+    -------
+    ndarray of float64, shape (n,)
+        ``numpy.fft.irfft(spectrum, n)``, a view of `spectrum`'s memory.
+    """
+    _check(spectrum, n, "irfft_inplace")
+    half = n // 2
+    if spectrum.size != half + 1:
+        raise ValueError(f"irfft_inplace: a record of {n} samples has {half + 1} bins, "
+                         f"got {spectrum.size}")
+    x0, xn = spectrum[0].real, spectrum[half].real
+    last = half // 2
+    for a in range(1, last + 1, BLOCK_BINS):
+        b = min(a + BLOCK_BINS, last + 1)
+        k = np.arange(a, b)
+        xk = spectrum[a:b].copy()
+        xj = np.conj(spectrum[half - b + 1 : half - a + 1][::-1])
+        even = 0.5 * (xk + xj)
+        odd = 0.5 * (xk - xj)
+        odd *= np.exp(2j * np.pi / n * k)
+        spectrum[a:b] = even + 1j * odd
+        spectrum[half - b + 1 : half - a + 1] = np.conj(even - 1j * odd)[::-1]
+    spectrum[0] = complex(0.5 * (x0 + xn), 0.5 * (x0 - xn))
+    z = spectrum[:half]
+    np.fft.ifft(z, out=z)
+    return spectrum.view(np.float64)[:n]

@@ -161,26 +161,27 @@ class _WheelInputs:
               ) -> CArray:
         """Wheel inputs (n_wheels, f) [m] for the bins `sl` (at most the table's length),
         wheel ``order[i]`` in row i (default: the wheels' order)."""
-        k = self.road.kappa_rad_per_m[sl]
+        kappa = self.road.kappa_rad_per_m
+        k = kappa[sl]
         a = sl.start or 0
-        factors: dict[tuple[float, float], CArray] = {}  # delay times footprint, per (x, L)
+        felt: dict[tuple[int, float], CArray] = {}  # each track through each footprint
         sincs: dict[float, Array] = {}
+        delays: dict[float, CArray] = {}
         out = np.empty((len(self.keys), k.size), dtype=complex)
         for i, w in enumerate(range(len(self.keys)) if order is None else order):
-            key = self.keys[w]
-            if key not in factors:
-                x, length = key
-                if x:
-                    factor = self.tables[x][: k.size] * np.exp(
-                        -1j * (self.road.kappa_rad_per_m[a] * x))
-                else:
-                    factor = np.ones(k.size, complex)
-                if length > 0:
-                    if length not in sincs:
-                        sincs[length] = footprint_factor(k, length)
-                    factor *= sincs[length]
-                factors[key] = factor
-            np.multiply(self.road.spectra[self.tracks[w], sl], factors[key], out=out[i])
+            x, length = self.keys[w]
+            track = self.tracks[w]
+            if (track, length) not in felt:
+                z = self.road.spectra[track, sl]
+                if length > 0 and length not in sincs:
+                    sincs[length] = footprint_factor(k, length)
+                felt[track, length] = z * sincs[length] if length > 0 else z
+            if not x:
+                out[i] = felt[track, length]
+                continue
+            if x not in delays:
+                delays[x] = self.tables[x][: k.size] * np.exp(-1j * (kappa[a] * x))
+            np.multiply(felt[track, length], delays[x], out=out[i])
         return out
 
 
@@ -206,7 +207,8 @@ def _real_matmul(W: Array, Z: CArray) -> CArray:
 PIVOT_FLOOR = 1e-6
 
 
-def solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> CArray:
+def solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray],
+                    out: CArray | None = None) -> CArray:
     """Solve complex-symmetric systems, one per frequency, held entry by entry.
 
     Gaussian elimination without pivoting on the upper triangle (``entries[i][j]``, j >= i,
@@ -217,12 +219,23 @@ def solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> CA
     result is that of a pivoting solver everywhere. (A pivot the elimination leaves alone
     is its own diagonal: nothing to compare.)
 
+    Parameters
+    ----------
+    entries : list of list of ndarray or None
+    rhs : list of ndarray, length n
+    out : ndarray, shape (..., n, F), optional
+        Where to write the solution (coordinate i in ``out[..., i, :]``).
+
     Returns
     -------
     ndarray, shape (n, ..., F)
+        The solution (a view of `out`, its coordinate axis moved first, when given).
     """
+    if out is None:
+        out = np.empty((*rhs[0].shape[:-1], len(rhs), rhs[0].shape[-1]), dtype=complex)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        return _solve_symmetric(entries, rhs)
+        _solve_symmetric(entries, rhs, out)
+    return np.moveaxis(out, -2, 0)
 
 
 def _magnitude2(x: CArray) -> Array:
@@ -237,7 +250,8 @@ def _entry(e: CArray | None) -> CArray:
     return e
 
 
-def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> CArray:
+def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray],
+                     out: CArray) -> None:
     n = len(rhs)
     a = [[entries[i][j] if j >= i else None for j in range(n)] for i in range(n)]
     original = [list(row) for row in a]  # the updates below make new arrays: no copies
@@ -269,7 +283,8 @@ def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> C
                 a[i][j] = -(f * akj) if aij is None else aij - f * akj
                 changed[j] |= i == j
             r[i] = r[i] - f * r[k]
-    x: list[CArray] = [np.empty(0, dtype=complex)] * n
+    x = [out[..., i, :] for i in range(n)]
+    total: CArray | None = None  # a non-finite solution (a zero pivot) shows in the sum
     for i in range(n - 1, -1, -1):
         acc = r[i]
         for j in range(i + 1, n):
@@ -277,9 +292,13 @@ def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> C
             if aij is not None:
                 acc = acc - aij * x[j]
         inv_i = inverse[i]
-        x[i] = acc * inv_i if inv_i is not None else acc / _entry(a[i][i])
-    out = np.stack(x)
-    bad |= ~np.isfinite(out).all(axis=0)
+        if inv_i is not None:
+            np.multiply(acc, inv_i, out=x[i])
+        else:
+            np.divide(acc, _entry(a[i][i]), out=x[i])
+        total = x[i].copy() if total is None else np.add(total, x[i], out=total)
+    assert total is not None
+    bad |= ~np.isfinite(total)
     idx = np.nonzero(bad)
     if idx[0].size:
         zero = np.zeros(idx[0].size, dtype=complex)
@@ -289,9 +308,9 @@ def _solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray]) -> C
                 e = original[min(i, j)][max(i, j)]
                 full[:, i, j] = zero if e is None else e[idx]
         b = np.stack([v[idx] for v in rhs], axis=-1)
-        where: tuple[Any, ...] = (slice(None), *idx)
-        out[where] = np.linalg.solve(full, b[..., None])[..., 0].T
-    return out
+        solved = np.linalg.solve(full, b[..., None])[..., 0]  # (n_bad, n)
+        for i in range(n):
+            x[i][idx] = solved[:, i]
 
 
 class _Core:
@@ -405,7 +424,8 @@ class _Core:
         entries: list[list[CArray | None]] = [[None] * nc for _ in range(nc)]
         for m, (i, j) in enumerate(self.pairs):
             entries[i][j] = pairs[:, m]
-        q = np.moveaxis(solve_symmetric(entries, [rhs[:, i] for i in range(nc)]), 0, 1)
+        q = np.empty((P, nc, n_f), dtype=complex)
+        solve_symmetric(entries, [rhs[:, i] for i in range(nc)], out=q)
         pq = _real_matmul(self.rows, q)  # (P, nw, f): each slot's parent point
         forces = gain  # reused: the loads are no longer needed
         strokes = np.zeros((P, nw, n_f), dtype=complex) if stroke else None
@@ -584,14 +604,14 @@ def analyze_many(
     out: list[Result] = []
     if road.setup.periodic and not histories:
         step = max(1, LIFT_CHECK_ELEMENTS // max(1, omega.size * first.n_wheels))
-        block = max(512, FREQUENCY_BLOCK // min(step, len(vehicles)))
+        block = max(512, PASS_BLOCK // min(step, len(vehicles)))
+        weights = _parts_weights(road, omega, wanted is not None)
         shared = _WheelInputs(road, first, feet[0], block) if same_inputs else None
         for a in range(0, len(vehicles), step):
             chunk = list(vehicles[a : a + step])
             inputs = ([shared] if shared is not None else
                       [_WheelInputs(road, v, feet[a + p], block) for p, v in enumerate(chunk)])
-            sums = _periodic_pass(road, _Core(chunk), inputs, omega, block,
-                                  body=wanted is not None)
+            sums = _periodic_pass(road, _Core(chunk), inputs, omega, block, weights)
             for p, v in enumerate(chunk):
                 out.append(_periodic_result(profile, st, road, v, speed_m_s, feet[a + p],
                                             sums, p, wanted))
@@ -614,6 +634,19 @@ def analyze_many(
 #: Single-precision force spectra elements kept at once for the lift-off check (bounds the
 #: parameter sets of a sweep solved together on the periodic boundaries).
 LIFT_CHECK_ELEMENTS = 1 << 23
+#: Frequencies per block of :func:`_periodic_pass` for one parameter set (its working set,
+#: a few arrays of wheels x block, stays in a core's cache: measured fastest).
+PASS_BLOCK = 2048
+
+
+def _parts_weights(road: RoadSpectrum, omega: Array, body: bool
+                   ) -> tuple[Array, Array, Array | None]:
+    """Parseval's weights w, w omega^2 and (for `body`) w omega^4, each repeated for the
+    interleaved real and imaginary parts of a spectrum (length 2F)."""
+    weight = _parseval_weights(road)
+    w_rate = weight * omega**2
+    return (np.repeat(weight, 2), np.repeat(w_rate, 2),
+            np.repeat(w_rate * omega**2, 2) if body else None)
 
 
 def _periodic_pass(
@@ -622,7 +655,7 @@ def _periodic_pass(
     inputs: Sequence[_WheelInputs],
     omega: Array,
     block: int,
-    body: bool,
+    weights: tuple[Array, Array, Array | None],
 ) -> dict[str, Any]:
     """One pass over blocks of frequencies on a periodic boundary: solve, accumulate
     Parseval's sums, keep the force spectra in single precision for the lift-off check.
@@ -630,43 +663,45 @@ def _periodic_pass(
     With Parseval's weights w_k (:func:`_parseval_weights`), per parameter set:
     ``force = sum_k w_k |F_k|^2`` and ``rate = sum_k w_k omega_k^2 |F_k|^2`` per wheel
     (``N^2 var F`` and ``N^2 var dF/dt``), ``stroke`` the same sum of the strokes, and
-    the core coordinates' weighted cross-spectral matrices ``s0 = sum_k w_k q_k q_k^H`` and
-    ``s4 = sum_k w_k omega_k^4 q_k q_k^H`` (body outputs: :func:`_body_summary`).
+    the real parts of the core coordinates' weighted cross-spectral matrices,
+    ``s0 = Re sum_k w_k q_k q_k^H`` and ``s4 = Re sum_k w_k omega_k^4 q_k q_k^H``: for a
+    real row r, ``r^T s r = sum_k w_k |r q_k|^2`` (body outputs: :func:`_body_stds_cross`).
     """
     P, nw, nc = core.P, core.nw, core.nc
-    order = core.order
+    body = weights[2] is not None
+    order: slice | NDArray[np.int_] = core.order
+    if np.array_equal(core.order, np.arange(nw)):
+        order = slice(None)  # the wheels' own order: plain slices below
     F = omega.size
-    weight = _parseval_weights(road)
+    w_force, w_rate, w_acc = weights
     sums: dict[str, Any] = {
         "force": np.zeros((P, nw)), "rate": np.zeros((P, nw)),
         "spectra32": np.empty((P, nw, F), dtype=np.complex64),
     }
     if body:
-        sums.update(stroke=np.zeros((P, nw)), s0=np.zeros((P, nc, nc), dtype=complex),
-                    s4=np.zeros((P, nc, nc), dtype=complex))
+        sums.update(stroke=np.zeros((P, nw)), s0=np.zeros((P, nc, nc)),
+                    s4=np.zeros((P, nc, nc)))
     for a in range(0, F, block):
         sl = slice(a, min(F, a + block))
-        om = omega[sl]
-        w = weight[sl]
-        z = (inputs[0].block(sl, order)[None] if len(inputs) == 1
-             else np.stack([i.block(sl, order) for i in inputs]))
-        forces, q, strokes = core.block(om, z, stroke=body)  # wheels in slot order
-        # |F_k|^2 = re^2 + im^2: one real product of the interleaved parts with both weights
-        both = np.empty((2 * om.size, 2))
-        both[0::2, 0] = both[1::2, 0] = w
-        both[:, 1] = both[:, 0] * np.repeat(om * om, 2)
-        s = np.square(forces.view(np.float64)) @ both  # (P, nw, 2)
-        sums["force"][:, order] += s[..., 0]
-        sums["rate"][:, order] += s[..., 1]
+        parts_sl = slice(2 * sl.start, 2 * sl.stop)  # the interleaved parts' weights
+        z = (inputs[0].block(sl, core.order)[None] if len(inputs) == 1
+             else np.stack([i.block(sl, core.order) for i in inputs]))
+        forces, q, strokes = core.block(omega[sl], z, stroke=body)  # wheels in slot order
+        # |F_k|^2 = re^2 + im^2: one real product of the interleaved parts with the weights
+        power = np.square(forces.view(np.float64))  # (P, nw, 2f)
+        sums["force"][:, order] += power @ w_force[parts_sl]
+        sums["rate"][:, order] += power @ w_rate[parts_sl]
         sums["spectra32"][:, order, sl] = forces
         if body:
-            assert strokes is not None
-            sums["stroke"][:, order] += np.square(strokes.view(np.float64)) @ both[:, 0]
-            qh = np.swapaxes(q.conj(), 1, 2)
-            qw = q * w
-            sums["s0"] += qw @ qh
-            qw *= np.square(om * om)
-            sums["s4"] += qw @ qh
+            assert strokes is not None and w_acc is not None
+            np.square(strokes.view(np.float64), out=power)
+            sums["stroke"][:, order] += power @ w_force[parts_sl]
+            # the real parts of sum_k w_k q_k q_k^H (all a real row's variance needs),
+            # from the interleaved parts: sum over 2f reals of w x x^T
+            parts = q.view(np.float64)  # (P, nc, 2f)
+            parts_t = np.swapaxes(parts, 1, 2)
+            sums["s0"] += (parts * w_force[parts_sl]) @ parts_t
+            sums["s4"] += (parts * w_acc[parts_sl]) @ parts_t
     return sums
 
 

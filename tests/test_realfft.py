@@ -124,3 +124,31 @@ def test_transform_length_is_even_fast_and_long_enough() -> None:
         m = bnd.transform_length(n, pad)
         assert m % 2 == 0 and m >= n + max(pad, 8)
         assert m == 2 * next_fast_len((n + max(pad, 8) + 1) // 2, real=True)
+
+
+@pytest.fixture(scope="module")
+def big_road() -> RoadProfile:
+    return synthesize((2**20 - 1) * 0.05, 0.05, iso_class="B", seed=2)
+
+
+@pytest.mark.parametrize("boundary", ["closed", "lead-in", "periodic"])
+def test_analyze_allocates_one_buffer_of_the_tracks(boundary: str, big_road: RoadProfile
+                                                    ) -> None:
+    """numpy's allocations during analyze (tracemalloc: deterministic, not a timing) stay
+    below 1.6x the sample bytes plus the frequency blocks' fixed working set (measured
+    10-13 MiB; bound 14 MiB): one buffer for the conditioned tracks, their spectrum and
+    forces (1x), the wavenumbers (0.25x) and their computation. The plain way (a
+    conditioned copy, a separate spectrum, out-of-place inverse transforms) takes 2.5x or
+    more, 50 MiB here against the bound's 39.6 MiB."""
+    import tracemalloc
+
+    vehicle = preset("seed-truck-axle")
+    spectral.analyze(big_road, vehicle, "axle", 80 / 3.6, histories=False, boundary=boundary)
+    tracemalloc.start()
+    try:
+        spectral.analyze(big_road, vehicle, "axle", 80 / 3.6, histories=False,
+                         boundary=boundary)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak <= 1.6 * big_road.elevation_m.nbytes + 14 * 2**20, peak / 2**20

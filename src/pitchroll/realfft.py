@@ -31,7 +31,7 @@ Array = NDArray[np.float64]
 CArray = NDArray[np.complex128]
 
 #: Bin pairs handled per block of the pairing pass (bounds its temporaries).
-BLOCK_BINS = 1 << 16
+BLOCK_BINS = 1 << 13
 
 
 def _check(buffer: NDArray[np.generic], n: int, what: str) -> None:

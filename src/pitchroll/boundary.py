@@ -416,8 +416,9 @@ def _fast_length(n: int) -> int:
 
 def _smooth_length_below(n: int) -> int:
     """The largest even 11-smooth length <= n: pocketfft's own radices (2, 3, 4, 5, 7, 11),
-    so a fast transform size; dense enough to lie within about 1 % of n. Even, so that the
-    loop's spectrum fits in place of the loop (:mod:`pitchroll.realfft`)."""
+    so a fast transform size; dense enough to lie within about 1.3 % of n (0.5 % above
+    10^5 samples). Even, so that the loop's spectrum fits in place of the loop
+    (:mod:`pitchroll.realfft`); without that rule one loop in five would be odd."""
     return 2 * _smooth_below(n // 2)
 
 

@@ -1011,6 +1011,37 @@ def state_space(v: AssembledVehicle) -> dict[str, Array]:
     }
 
 
+def body_output_rows(v: AssembledVehicle, points: Sequence[tuple[str, float, float]] = ()
+                     ) -> dict[str, Array]:
+    """The body outputs as outputs of :func:`state_space` (``y = Cf x + Df z + Ef z'``):
+    rows ``Cf`` (n_y, 2n), ``Df`` and ``Ef`` (n_y, n_wheels), in the order bounce, pitch and
+    roll of each body (:func:`_body_rows`), the vertical acceleration of each body's centre
+    of mass and of the `points`, each wheel's suspension stroke (parent point minus
+    unsprung mass; a zero row for a wheel riding on a beam), each group side's stroke.
+
+    A displacement r q is ``Cf = (r, 0)``; an acceleration r q'' follows from the state
+    equation's second half, ``p' = M q'' - Cz z'`` with ``p = M q' - Cz z``:
+    ``r q'' = r M^-1 (A_p x + B_p z + Cz z')``.
+    """
+    n = v.M.shape[0]
+    disp, acc, groups, _ = _body_rows(v, points)
+    stroke = np.zeros((v.n_wheels, n))
+    for j, w in enumerate(v.corner_wheels):
+        stroke[w, : v.n_core] = v.corner_rows[j]
+        stroke[w] -= v.contact_rows[w]  # the unsprung mass: the tire's vehicle-side point
+    ss = state_space(v)
+    to_acc = acc @ np.linalg.inv(v.M)  # r M^-1
+    before, after = disp, np.vstack([stroke, groups])  # displacements around the accelerations
+    Cf = np.vstack([np.hstack([before, np.zeros_like(before)]), to_acc @ ss["A"][n:],
+                    np.hstack([after, np.zeros_like(after)])])
+    Df = np.zeros((Cf.shape[0], v.n_wheels))
+    Ef = np.zeros_like(Df)
+    rows = slice(before.shape[0], before.shape[0] + acc.shape[0])
+    Df[rows] = to_acc @ ss["B"][n:]
+    Ef[rows] = to_acc @ v.Cz
+    return {"Cf": Cf, "Df": Df, "Ef": Ef}
+
+
 def simulate(
     profile: RoadProfile,
     vehicle: AssembledVehicle | WholeVehicle,
@@ -1020,18 +1051,30 @@ def simulate(
     lead_in_m: float | None = None,
     footprint_m: float | None = None,
     histories: bool = True,
+    points: Sequence[tuple[str, float, float]] = (),
+    body_outputs: bool = True,
 ) -> Result:
     """The same forces by time-domain simulation of the assembled equations (module
-    docstring); same arguments as :func:`analyze`. Body outputs are not computed."""
-    from scipy.interpolate import CubicSpline
+    docstring); same arguments as :func:`analyze`.
 
-    from pitchroll.timedomain import cubic_hold_response
+    The body outputs (``extras``, as :func:`analyze`'s) are further outputs of the same
+    simulation (:func:`body_output_rows`), their standard deviations taken over the same
+    window as the forces'; ``body_outputs=False`` leaves them out.
+
+    Each wheel's input is the cubic spline through its delayed, footprint-filtered track,
+    held as :class:`pitchroll.timedomain.SampledSpline` (samples and knot slopes: the same
+    interpolant as ``scipy.interpolate.CubicSpline``, in O(N) memory).
+    """
+    from pitchroll.timedomain import SampledSpline, cubic_hold_response
     from pitchroll.tire import filter_tracks
 
     v = as_assembled(vehicle)
     st = setup(profile, v, speed_m_s, boundary=boundary, lead_in_m=lead_in_m)
     feet = footprints(v, footprint_m)
     ss = state_space(v)
+    if body_outputs:
+        extra = body_output_rows(v, points)
+        ss = {**ss, **{k: np.vstack([ss[k], extra[k]]) for k in ("Cf", "Df", "Ef")}}
     n = st.n_samples
     dx = st.dx_m
     periodic = st.periodic
@@ -1056,25 +1099,31 @@ def simulate(
             track, before = ext[:n], ext[n_ext - n_before :]
         xs = x - v.wheel_x_m[w]
         if periodic:
-            base = CubicSpline(dx * np.arange(n + 1), np.append(track, track[0]),
-                               bc_type="periodic")
-            vals = base(np.mod(xs, dx * n))
-            splines.append(CubicSpline(dx * np.arange(n + 1), np.append(vals, vals[0]),
-                                       bc_type="periodic"))
+            # the track's periodic spline at the delayed positions, and the periodic spline
+            # through those values
+            vals = SampledSpline(track, dx, 0.0, periodic=True)(np.mod(xs, dx * n))
+            splines.append(SampledSpline(vals, dx, 0.0, periodic=True))
         else:
             # flat road before the first sample (the spectral solver's pad), delayed by x_w
-            grid = dx * np.arange(-n_before, n)
-            base = CubicSpline(grid, np.concatenate([before, track]))
-            shifted = grid - v.wheel_x_m[w]
-            vals = np.where(shifted < grid[0], 0.0, base(np.maximum(shifted, grid[0])))
-            splines.append(CubicSpline(grid, vals))
-    force, rate = cubic_hold_response(ss, splines, n, dx, speed_m_s, periodic,
-                                      0 if periodic else n_before)
+            x0 = -n_before * dx
+            base = SampledSpline(np.concatenate([before, track]), dx, x0, periodic=False)
+            shifted = dx * np.arange(-n_before, n) - v.wheel_x_m[w]
+            vals = np.where(shifted < x0, 0.0, base(np.maximum(shifted, x0)))
+            splines.append(SampledSpline(vals, dx, x0, periodic=False))
+    nw = v.n_wheels
+    out, rate = cubic_hold_response(ss, splines, n, dx, speed_m_s, periodic,
+                                    0 if periodic else n_before, n_rates=nw)
     start = st.first_sample
-    f_hist, r_hist = force[:, start:], rate[:, start:]
+    f_hist, r_hist = out[:nw, start:], rate[:, start:]
+    extras: dict[str, Any] = {}
+    if body_outputs:
+        stds = out[nw:, start:].std(axis=1)
+        nd, na = 3 * len(v.description.body), len(v.description.body) + len(points)
+        extras = _body_summary(v, points, stds[:nd], stds[nd : nd + na],
+                               stds[nd + na + nw :], stds[nd + na : nd + na + nw])
     return _vehicle_result("time-domain", profile, st, v, speed_m_s, feet, f_hist.std(axis=1),
-                          r_hist.std(axis=1), f_hist, r_hist, histories,
-                          lift_off_fraction(v.static_load_N, f_hist))
+                           r_hist.std(axis=1), f_hist, r_hist, histories,
+                           lift_off_fraction(v.static_load_N, f_hist), extras)
 
 
 def sweep_points(

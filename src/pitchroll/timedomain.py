@@ -201,6 +201,7 @@ def cubic_hold_response(
     speed_m_s: float,
     periodic: bool,
     first_piece: int,
+    n_rates: int | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Forces [N] and their rates [N/s] at the `n` samples ``dx_m * arange(n)`` of the
     state space ``ss`` (keys A, B, Cf, Df, Ef) driven by one cubic spline per input.
@@ -231,6 +232,8 @@ def cubic_hold_response(
         Periodic steady state (else start from rest).
     first_piece : int
         Index of the spline piece that starts at distance 0.
+    n_rates : int, optional
+        Rates of the first `n_rates` outputs only (default: all).
     """
     A, B = ss["A"], ss["B"]
     phi, gains = _cubic_hold(A, B, dx_m / speed_m_s)
@@ -272,7 +275,8 @@ def cubic_hold_response(
         offset = carry / (1.0 - lam**n)  # periodic steady state of each mode at sample 0
     n_out = ss["Cf"].shape[0]
     force = np.empty((n_out, n))
-    rate = np.empty((n_out, n))
+    n_rate = n_out if n_rates is None else n_rates
+    rate = np.empty((n_rate, n))
     carry = offset  # rest, or the periodic steady state at sample 0
     for lo, hi in chunks:
         xi = advance(carry, lo, hi)
@@ -285,7 +289,8 @@ def cubic_hold_response(
         ddu = np.vstack([s(x, 2) for s in splines]) * speed_m_s**2  # z'' [m/s^2]
         force[:, lo:hi] = ss["Cf"] @ states + ss["Df"] @ u + ss["Ef"] @ du
         dstates = A @ states + B @ u
-        rate[:, lo:hi] = ss["Cf"] @ dstates + ss["Df"] @ du + ss["Ef"] @ ddu
+        rate[:, lo:hi] = (ss["Cf"][:n_rate] @ dstates + ss["Df"][:n_rate] @ du
+                          + ss["Ef"][:n_rate] @ ddu)
     return force, rate
 
 

@@ -66,18 +66,29 @@ def rfft_inplace(buffer: Array, n: int) -> CArray:
     np.fft.fft(z, out=z)
     z0 = z[0]
     spectrum[0], spectrum[half] = z0.real + z0.imag, z0.real - z0.imag
+    _pair_bins(spectrum, n, -1)
+    return spectrum
+
+
+def _pair_bins(spectrum: CArray, n: int, sign: int) -> None:
+    """The pass that pairs bin k with bin N - k (k = 1 .. N // 2), in place, in blocks.
+
+    With ``e = (u_k + conj(u_{N-k})) / 2`` and ``d = c_k (u_k - conj(u_{N-k})) / 2``, bin k
+    becomes ``e + d`` and bin N - k ``conj(e - d)``, where ``c_k = sign i exp(sign 2 pi i k /
+    n)``: forward (sign -1) from Z to X, ``E + W^k O``; inverse (sign +1) from X to Z,
+    ``E + i O``.
+    """
+    half = n // 2
     last = half // 2  # bins 1 .. half // 2 pair with half - 1 .. half - half // 2
     for a in range(1, last + 1, BLOCK_BINS):
         b = min(a + BLOCK_BINS, last + 1)
-        k = np.arange(a, b)
-        zk = spectrum[a:b].copy()
-        zj = np.conj(spectrum[half - b + 1 : half - a + 1][::-1])
-        even = 0.5 * (zk + zj)
-        odd = -0.5j * (zk - zj)
-        odd *= np.exp(-2j * np.pi / n * k)
-        spectrum[a:b] = even + odd
-        spectrum[half - b + 1 : half - a + 1] = np.conj(even - odd)[::-1]
-    return spectrum
+        uk = spectrum[a:b].copy()
+        uj = np.conj(spectrum[half - b + 1 : half - a + 1][::-1])
+        even = 0.5 * (uk + uj)
+        d = 0.5 * (uk - uj)
+        d *= sign * 1j * np.exp(sign * 2j * np.pi / n * np.arange(a, b))
+        spectrum[a:b] = even + d
+        spectrum[half - b + 1 : half - a + 1] = np.conj(even - d)[::-1]
 
 
 def irfft_inplace(spectrum: CArray, n: int) -> Array:
@@ -101,17 +112,7 @@ def irfft_inplace(spectrum: CArray, n: int) -> Array:
         raise ValueError(f"irfft_inplace: a record of {n} samples has {half + 1} bins, "
                          f"got {spectrum.size}")
     x0, xn = spectrum[0].real, spectrum[half].real
-    last = half // 2
-    for a in range(1, last + 1, BLOCK_BINS):
-        b = min(a + BLOCK_BINS, last + 1)
-        k = np.arange(a, b)
-        xk = spectrum[a:b].copy()
-        xj = np.conj(spectrum[half - b + 1 : half - a + 1][::-1])
-        even = 0.5 * (xk + xj)
-        odd = 0.5 * (xk - xj)
-        odd *= np.exp(2j * np.pi / n * k)
-        spectrum[a:b] = even + 1j * odd
-        spectrum[half - b + 1 : half - a + 1] = np.conj(even - 1j * odd)[::-1]
+    _pair_bins(spectrum, n, +1)
     spectrum[0] = complex(0.5 * (x0 + xn), 0.5 * (x0 - xn))
     z = spectrum[:half]
     np.fft.ifft(z, out=z)

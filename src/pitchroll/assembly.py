@@ -118,8 +118,9 @@ def _reject_bool(value: Any) -> None:
         raise ValueError(f"must be a number, got {value!r}")
 
 
-def _number(minimum: float, strict: bool, upper: float = 1e12) -> Any:
-    """A validator of one finite number >= (or >) `minimum` and at most `upper`."""
+def _number(minimum: float, strict: bool, upper: float = 1e12, why: str = "") -> Any:
+    """A validator of one finite number >= (or >) `minimum` and at most `upper` (`why`: the
+    unit and reason of the upper bound, for the message)."""
     sign = ">" if strict else ">="
 
     def check(value: Any) -> float:
@@ -133,7 +134,7 @@ def _number(minimum: float, strict: bool, upper: float = 1e12) -> Any:
         if x < minimum or (strict and x == minimum):
             raise ValueError(f"must be {sign} {minimum:g}, got {value!r}")
         if x > upper:
-            raise ValueError(f"must be at most {upper:g}, got {value!r}")
+            raise ValueError(f"must be at most {upper:g}{why}, got {value!r}")
         return x
 
     return check
@@ -186,7 +187,9 @@ def _wheel_paths(value: Any) -> int:
 
 Positive = Annotated[float, PlainValidator(_number(0.0, True))]
 NonNegative = Annotated[float, PlainValidator(_number(0.0, False))]
-Distance = Annotated[float, PlainValidator(_number(0.0, False, MAX_VEHICLE_LENGTH_M))]
+Distance = Annotated[float, PlainValidator(_number(
+    0.0, False, MAX_VEHICLE_LENGTH_M, " m (x is measured behind axle 1; no road vehicle is "
+    "that long)"))]
 Sided = float | tuple[float, float]
 
 
@@ -402,11 +405,12 @@ def check(desc: WholeVehicle, where: str) -> None:
     paths = desc.wheel_paths
     if paths == 2 and desc.track_width is None:
         raise VehicleError(f"{where}: [vehicle]: wheel_paths = 2 needs 'track_width' [m]")
-    for kind, items, limit in (("body", desc.body, MAX_BODIES), ("group", desc.group, MAX_BODIES),
-                               ("axle", desc.axle, MAX_AXLES)):
-        if len(items) > limit:
+    counts = (("body", len(desc.body), MAX_BODIES), ("group", len(desc.group), MAX_BODIES),
+              ("axle", len(desc.axle), MAX_AXLES))
+    for table_name, count, limit in counts:
+        if count > limit:
             raise VehicleError(
-                f"{where}: [vehicle]: {len(items)} [[vehicle.{kind}]] tables; at most {limit}"
+                f"{where}: [vehicle]: {count} [[vehicle.{table_name}]] tables; at most {limit}"
             )
     if paths == 1:
         if desc.track_width is not None:

@@ -34,6 +34,11 @@ def wants_whole_vehicle(model: str | None, vehicle_spec: str) -> bool:
                 f"out), not --model {model}"
             )
         return True
+    if model is None:
+        # a file that is no vehicle of either kind: say so, not "--model is required"
+        from pitchroll.vehicle import load_vehicle
+
+        load_vehicle(vehicle_spec)
     return False
 
 

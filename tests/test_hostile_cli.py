@@ -1,0 +1,159 @@
+"""Hostile invocations of the newer commands (issue 14, second pass): each class found by the
+red-team pass (/work/notes/redteam.md) ends with one ``pitchroll: error:`` line naming the
+option or file, exit 2, before any work, and nothing written over an input."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import click
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from pitchroll.cli import main
+from pitchroll.commands._common import handle_errors
+
+
+def run(args: list[str]) -> tuple[int, str, str]:
+    result = CliRunner().invoke(main, args)
+    return result.exit_code, result.stdout, result.stderr
+
+
+def refused(args: list[str], *words: str) -> str:
+    """The command exits 2 with exactly one stderr line (warnings aside) holding `words`."""
+    code, _, err = run(args)
+    lines = [line for line in err.splitlines() if not line.startswith("pitchroll: warning:")]
+    assert code == 2, err
+    assert len(lines) == 1 and lines[0].startswith("pitchroll: error: "), err
+    for word in words:
+        assert word in lines[0], (word, lines[0])
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def road(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("road") / "road.csv"
+    rng = np.random.default_rng(3)
+    n, dx = 1200, 0.05
+    z = np.cumsum(rng.normal(size=(2, n)), axis=1) * 1e-4
+    np.savetxt(path, np.column_stack([dx * np.arange(n), z.T]), delimiter=",",
+               header="distance_m,left,right", comments="")
+    return path
+
+
+# ---------------------------------------------------------------- vehicle files
+def test_deep_vehicle_file_is_one_line(tmp_path: Path, road: Path) -> None:
+    deep = tmp_path / "deep.toml"
+    deep.write_text("[vehicle]\nname = " + "[" * 5000 + "]" * 5000 + "\n")
+    refused(["analyze", str(road), "--vehicle", str(deep), "--speed", "80"], str(deep),
+            "nested")
+    refused(["analyze", str(road), "--vehicle", str(deep), "--model", "axle", "--speed",
+             "80"], str(deep), "nested")
+
+
+@pytest.mark.parametrize(("spec", "words"), [
+    ("vbi2d", ["unknown vehicle preset 'vbi2d'", "vbi2d-2a3-3d"]),
+    ("", ["unknown vehicle preset ''"]),
+])
+def test_unknown_vehicle_named_not_model_required(road: Path, spec: str,
+                                                  words: list[str]) -> None:
+    refused(["analyze", str(road), "--vehicle", spec, "--speed", "80"], *words)
+
+
+def test_file_that_is_no_vehicle_is_named(tmp_path: Path, road: Path) -> None:
+    empty = tmp_path / "empty.toml"
+    empty.write_text("")
+    refused(["analyze", str(road), "--vehicle", str(empty), "--speed", "80"], str(empty),
+            "[vehicle]")
+    refused(["analyze", str(road), "--vehicle", str(road), "--speed", "80"], str(road),
+            "not a valid TOML")
+
+
+@pytest.mark.timeout(20)
+def test_fifo_fleet_refused_at_once(tmp_path: Path, road: Path) -> None:
+    fifo = tmp_path / "fleet.toml"
+    os.mkfifo(fifo)
+    refused(["fleet", str(road), "--fleet", str(fifo), "--out", str(tmp_path / "o")], "FIFO")
+    refused(["wim", str(road), "--at", "20", "--fleet", str(fifo)], "FIFO")
+    assert not (tmp_path / "o").exists()
+
+
+# ---------------------------------------------------------------- outputs onto inputs
+def test_wim_never_writes_over_its_input(tmp_path: Path, road: Path) -> None:
+    copy = tmp_path / "road.csv"
+    copy.write_bytes(road.read_bytes())
+    before = copy.read_bytes()
+    refused(["wim", str(copy), "--at", "20", "--out", str(copy)], "--out", "input")
+    assert copy.read_bytes() == before
+
+
+# ---------------------------------------------------------------- whole-vehicle sweeps
+SWEEP = ["sweep", "--vehicle", "vbi2d-2a3-3d", "--model", "vehicle", "--speed", "80"]
+
+
+@pytest.mark.timeout(30)
+@pytest.mark.parametrize(("sets", "words"), [
+    # the product of the axes is checked before any point is built (a hang before)
+    (["body.1.mass=4000:5000:100000", "body.2.mass=30000:32000:100000"],
+     ["sweep grid", "limit"]),
+    # every value is checked, not only the first
+    (["axle.2.suspension_stiffness=1e6,1e-300"], ["--set axle.2.suspension_stiffness=1e-300",
+                                                  "plausible range"]),
+    (["body.1.mass=4500,-1"], ["--set body.1.mass=-1", "> 0"]),
+    (["body.2.hitch.x=2.65,60"], ["--set body.2.hitch.x"]),
+    # an axis given twice was silently overridden
+    (["body.1.mass=4000,5000", "body.1.mass=6000"], ["--set body.1.mass", "twice"]),
+    # the structure is not swept
+    (["wheel_paths=1,2"], ["--set wheel_paths", "structure"]),
+    (["axle.1.body=tractor"], ["--set axle.1.body", "structure"]),
+    (["=3"], ["empty"]),
+])
+def test_sweep_set_refused_before_work(road: Path, sets: list[str], words: list[str]) -> None:
+    args = [*SWEEP[:1], str(road), *SWEEP[1:]]
+    for item in sets:
+        args += ["--set", item]
+    refused(args, *words)
+
+
+# ---------------------------------------------------------------- options
+@pytest.mark.parametrize(("option", "value"), [
+    ("--start", "0_0.5"), ("--end", "\u0663\u0660"), ("--start", "1e400"),
+    ("--crg-offsets", "nan,1"), ("--crg-offsets", "0_9,-0.9"),
+])
+def test_window_and_offsets_are_plain_numbers(road: Path, option: str, value: str) -> None:
+    refused(["analyze", str(road), "--model", "axle", "--speed", "80", option, value], option)
+
+
+def test_usage_errors_are_one_line(road: Path) -> None:
+    # click lists the choices of a missing --model on separate lines
+    refused(["sweep", str(road), "--vehicle", "vbi2d-2a3-3d", "--speed", "80"], "--model")
+    refused(["vehicle"], "Usage")
+
+
+# ---------------------------------------------------------------- the handler's last lines
+@pytest.mark.parametrize(("exc", "words"), [
+    (RecursionError("maximum recursion depth exceeded"), "nested too deeply"),
+    (ValueError("Out of range float values are not JSON compliant: nan"), "not a finite"),
+])
+def test_handler_turns_escapes_into_one_line(exc: BaseException, words: str) -> None:
+    @click.command()
+    @handle_errors
+    def boom() -> None:
+        raise exc
+
+    result = CliRunner().invoke(boom, [])
+    assert result.exit_code == 2
+    assert result.stderr.count("\n") == 1 and words in result.stderr
+
+
+def test_handler_keeps_other_value_errors_visible() -> None:
+    """A ValueError that is not pitchroll's nor json's is a bug: it is not hidden."""
+    @click.command()
+    @handle_errors
+    def boom() -> None:
+        raise ValueError("some bug")
+
+    result = CliRunner().invoke(boom, [])
+    assert isinstance(result.exception, ValueError)

@@ -18,7 +18,7 @@ import socket
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -317,20 +317,20 @@ def test_killed_client_resumes(
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         deadline = time.monotonic() + 60
-        while not list((out / "parts").glob("*.json")) and time.monotonic() < deadline:
+        while not _parts(out) and time.monotonic() < deadline:
             time.sleep(0.005)
         proc.send_signal(signal.SIGKILL)
     finally:
         proc.wait(10)
     assert proc.returncode in (-signal.SIGKILL, 0)
-    n_parts = len(list((out / "parts").glob("*.json")))
+    n_parts = len(_parts(out))
     assert 1 <= n_parts
     killed_before_end = not (out / "results.csv").exists()
     rerun = subprocess.run(cmd, capture_output=True, timeout=120)
     assert rerun.returncode == 0, rerun.stderr
     check_complete(out, profiles, serial)
     if killed_before_end:
-        assert len(list((out / "parts").glob("*.json"))) == N_GOOD + len(BAD)
+        assert len(_parts(out)) == N_GOOD + len(BAD)
 
 
 # ------------------------------------------------------------------- dead workers
@@ -522,16 +522,22 @@ def _start_workers(address: str, scratch: Path, log: Any) -> subprocess.Popen[by
 
 
 def _kill_tree(proc: subprocess.Popen[bytes]) -> None:
-    """SIGKILL a process this test started, and its children (the worker processes)."""
+    """SIGKILL a process this test started, then its children (the worker processes).
+
+    The parent first: `dask worker`'s nannies live in it, and a nanny whose worker process
+    died while it still ran would start a new one that the list of children taken before
+    does not hold (the worker processes exit by themselves once their parent is gone).
+    """
     import psutil
 
+    children: list[Any] = []
     with contextlib.suppress(psutil.NoSuchProcess):
         children = psutil.Process(proc.pid).children(recursive=True)
-        for child in children:
-            with contextlib.suppress(psutil.NoSuchProcess):
-                child.kill()
     with contextlib.suppress(ProcessLookupError):
         proc.kill()
+    for child in children:
+        with contextlib.suppress(psutil.NoSuchProcess):
+            child.kill()
     proc.wait(10)
 
 
@@ -564,20 +570,61 @@ def _batch_process(args: list[str], **kwargs: Any) -> subprocess.Popen[str]:
                             **kwargs)
 
 
+def _parts(out: Path) -> list[Path]:
+    """The part files written so far (not the hidden temporary files of a part being
+    written, which glob's "*" matches too)."""
+    return [p for p in (out / "parts").glob("*.json") if not p.name.startswith(".")]
+
+
 def _wait_for_parts(out: Path, n: int, proc: subprocess.Popen[str]) -> None:
     deadline = time.monotonic() + 90
-    while len(list((out / "parts").glob("*.json"))) < n:
+    while len(_parts(out)) < n:
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < deadline
         time.sleep(0.01)
 
 
+def _stderr_and_error_time(proc: subprocess.Popen[str],
+                           timeout_s: float) -> tuple[str, float | None]:
+    """Wait for `proc`; its stderr, and the wall time its ``pitchroll: error:`` line came."""
+    import threading
+
+    lines: list[str] = []
+    said: list[float] = []
+
+    def read() -> None:
+        assert proc.stderr is not None
+        for line in proc.stderr:
+            if line.startswith("pitchroll: error:") and not said:
+                said.append(time.time())
+            lines.append(line)
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    proc.wait(timeout_s)
+    reader.join(10)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.read()
+    proc.stdout.close()
+    proc.stderr.close()
+    return "".join(lines), (said[0] if said else None)
+
+
 def test_workers_gone_then_scheduler_lost(
-    tmp_path: Path, many: Path, serial: tuple[pd.DataFrame, set[str]]
+    tmp_path: Path, many: Path, serial: tuple[pd.DataFrame, set[str]],
+    record_property: Callable[[str, object], None],
 ) -> None:
     """An external cluster whose workers all die: one line within the timeout (not a silent
     wait); new workers, a rerun, the scheduler killed: one line, exit 2; a rerun (in this
-    process) finishes. Every file once, nothing lost."""
+    process) finishes. Every file once, nothing lost.
+
+    Timed from the kill: when the batch gives up, read from the folder (results.csv is first
+    written by the consolidation that follows the decision), no sooner than the timeout (the
+    watchdog waited it out); and when its one line reaches stderr, within the timeout plus
+    a margin for the scheduler's notice, the client's refresh and the consolidation. The
+    interpreter's shutdown after the line is not timed: on a loaded machine (load 10 on 2
+    cores) it took 3-4 s, and timing the process's exit is what made this test flaky.
+    """
     out = tmp_path / "out"
     log = open(tmp_path / "cluster.log", "ab")  # noqa: SIM115 - closed below
     address, procs = _start_cluster(tmp_path, log)
@@ -587,9 +634,14 @@ def test_workers_gone_then_scheduler_lost(
         proc = _batch_process(args)
         _wait_for_parts(out, 3, proc)
         _kill_tree(procs[1])  # every worker
-        killed = time.monotonic()
-        _, err = proc.communicate(timeout=60)
-        assert time.monotonic() - killed < 2 + 8  # the timeout, the scheduler's notice
+        killed = time.time()  # the clock of the files' times
+        assert not (out / "results.csv").exists()  # written when the batch gives up
+        err, said = _stderr_and_error_time(proc, timeout_s=60)
+        gave_up = (out / "results.csv").stat().st_mtime - killed
+        assert gave_up >= 2 - 0.05, gave_up  # the timeout waited out (mtime's coarse clock)
+        assert said is not None and said - killed < 2 + 8, (gave_up, said)
+        record_property("gave_up_s", round(gave_up, 3))  # in --junitxml
+        record_property("error_line_s", round(said - killed, 3))
         assert proc.returncode == 2, err
         assert err.strip().splitlines() == [
             "pitchroll: error: the batch stopped: the cluster has had no workers for 2 s "
@@ -604,7 +656,7 @@ def test_workers_gone_then_scheduler_lost(
         with Client(address, timeout=30, set_as_default=False) as client:
             client.wait_for_workers(2, timeout=60)
         proc = _batch_process(args)
-        _wait_for_parts(out, len(list((out / "parts").glob("*.json"))) + 3, proc)
+        _wait_for_parts(out, len(_parts(out)) + 3, proc)
         _kill_tree(procs[0])  # the scheduler
         _, err = proc.communicate(timeout=60)
         assert proc.returncode == 2, err

@@ -93,6 +93,10 @@ DEFAULT_FILES_PER_TASK = 25
 ALLOWED_FAILURES = 2
 #: Seconds to wait for an external scheduler to answer.
 CONNECT_TIMEOUT_S = 10.0
+#: How often the client refreshes what the scheduler says of itself (its worker count, which
+#: the watchdog reads) [s]; distributed's default, 2 s, would start the clock of a cluster
+#: without workers up to 2 s late. One small message per interval.
+SCHEDULER_INFO_INTERVAL_S = 0.25
 #: Columns of the results table, in order.
 RESULT_COLUMNS = (
     "profile", "contact", "dlc", "rdf_std", "static_load", "force_std",
@@ -1029,7 +1033,9 @@ def _open_client(
         probe_scheduler(address, timeout_s)
         try:
             remaining = max(timeout_s - (time.monotonic() - start), 1.0)
-            client = Client(address, timeout=remaining, set_as_default=False)
+            with dask.config.set({"distributed.client.scheduler-info-interval":
+                                  f"{SCHEDULER_INFO_INTERVAL_S}s"}):
+                client = Client(address, timeout=remaining, set_as_default=False)
         except (OSError, ValueError, TimeoutError) as exc:
             _collect_half_made_clients()
             raise OptionError(
@@ -1056,6 +1062,7 @@ def _open_client(
         # the Nanny's default 65536 costs numpy-heavy kernels 30-50 % (measured-here.md)
         "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
         "distributed.scheduler.allowed-failures": ALLOWED_FAILURES,
+        "distributed.client.scheduler-info-interval": f"{SCHEDULER_INFO_INTERVAL_S}s",
     }
     _collect_half_made_clients()
     with dask.config.set(settings), tempfile.TemporaryDirectory(prefix="pitchroll-dask-") as tmp:
@@ -1182,6 +1189,8 @@ def run_batch(
         out = folder(outdir, params)
         stack.callback(out.close)
         todo = _todo(files, out.read_parts(), retry_errors)  # now under the lock
+        if todo:
+            _import_table_writers()
         summary = BatchSummary(outdir=out.path, n_inputs=len(files),
                                n_skipped=len(files) - len(todo), where=where if todo else "-")
         try:
@@ -1197,6 +1206,15 @@ def run_batch(
             summary.n_results, summary.n_errors = out.consolidate()
             summary.elapsed_s = time.perf_counter() - start
     return summary
+
+
+def _import_table_writers() -> None:
+    """Import what :meth:`OutputFolder.consolidate` writes with (pandas, pyarrow) before the
+    run, not in the consolidation that ends it: that one also runs when a user waits on a
+    stopped batch (Ctrl-C, a lost cluster), and on a loaded machine these imports took
+    several seconds there (7 s of wall time at load 10 on 2 cores)."""
+    import pandas  # noqa: F401
+    import pyarrow.parquet  # noqa: F401
 
 
 def _todo(
@@ -1273,7 +1291,8 @@ class _Watchdog:
                 raise self.lost_error()
         else:
             self._lost = None
-        identity = getattr(self.client, "_scheduler_identity", None)  # refreshed every 2 s
+        # refreshed every SCHEDULER_INFO_INTERVAL_S by the client (open_client sets it)
+        identity = getattr(self.client, "_scheduler_identity", None)
         n_workers = identity.get("n_workers") if isinstance(identity, dict) else None
         if n_workers == 0 and self.watch_workers:
             self._empty = self._empty if self._empty is not None else now

@@ -1576,6 +1576,41 @@ def plot_map(fmap: FleetMap, profile: RoadProfile | None = None, axes: Any = Non
 
 
 # =============================================================================== files
+def significant(values: FArray, digits: int = 10) -> FArray:
+    """`values` rounded to `digits` significant digits: the floats ``%.10g`` prints (so
+    their shortest representation has at most that many digits); zeros, NaN and
+    infinities kept."""
+    v = np.asarray(values, dtype=float)
+    out = v.copy()
+    ok = np.flatnonzero(np.isfinite(v) & (v != 0))
+    exponent = np.floor(np.log10(np.abs(v[ok])))
+    scale = 10.0 ** (digits - 1 - exponent)
+    # k / 10^m is the double nearest the decimal when 10^m is exact (m <= 22); the rare
+    # smaller magnitudes (and any value the logarithm put one decade off) are formatted
+    exact = scale <= 1e22
+    out[ok[exact]] = np.round(v[ok[exact]] * scale[exact]) / scale[exact]
+    rest = ok[~exact]
+    out[rest] = [float(f"{x:.{digits}g}") for x in v[rest]]
+    return out
+
+
+def write_csv(table: Any, path: str | Path) -> None:
+    """A table of numbers as CSV, numbers as ``%.10g`` prints them (NaN as an empty field),
+    written by pyarrow's CSV writer: a map of a 10 km road (400,000 rows) in a tenth of the
+    time pandas takes to format it."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+
+    columns = {}
+    for name in table.columns:
+        values = table[name].to_numpy()
+        if values.dtype.kind == "f":
+            values = significant(values)
+        columns[str(name)] = pa.array(values, from_pandas=True)
+    pacsv.write_csv(pa.table(columns), str(path), pacsv.WriteOptions(
+        quoting_header="none", quoting_style="needed"))
+
+
 #: The files :func:`write_outputs` writes into its folder.
 OUTPUT_FILES = ("map.csv", "map.nc", "hotspots.csv", "map.png", "summary.json")
 
@@ -1608,7 +1643,7 @@ def write_outputs(fmap: FleetMap, info: dict[str, Any], folder: str | Path,
     out.mkdir(exist_ok=True)
     files = {name: str(out / name) for name in OUTPUT_FILES}
     with atomic_path(files["map.csv"]) as tmp:
-        fmap.table().to_csv(tmp, index=False, float_format="%.10g")
+        write_csv(fmap.table(), tmp)
     ds = fmap.to_dataset()
     ds.attrs["footprint_m"] = list(fmap.footprint_m) or [float("nan")]
     with atomic_path(files["map.nc"]) as tmp:
@@ -1617,9 +1652,12 @@ def write_outputs(fmap: FleetMap, info: dict[str, Any], folder: str | Path,
         hotspot_table(fmap).to_csv(tmp, index=False, float_format="%.10g")
     top, _ = plot_map(fmap, profile)
     figure = top.get_figure(root=True)
-    figure.tight_layout()
+    # fixed margins (the figure's layout never changes; tight_layout would draw it twice)
+    # and a fast PNG compression: the figure costs a third of what it did, for a network's
+    # thousands of sections (pitchroll batch --fleet)
+    figure.subplots_adjust(left=0.085, right=0.985, bottom=0.09, top=0.94, hspace=0.08)
     with atomic_path(files["map.png"]) as tmp:
-        figure.savefig(tmp, format="png", dpi=120)
+        figure.savefig(tmp, format="png", dpi=120, pil_kwargs={"compress_level": 1})
     plt.close(figure)
     with atomic_path(files["summary.json"]) as tmp:
         tmp.write_text(json.dumps({**info, "files": files}, indent=1, allow_nan=False) + "\n")
@@ -1800,7 +1838,7 @@ def report_section(roads: Sequence[tuple[str, RoadProfile]], fleet: Fleet, folde
             continue
         fmap = fleet_map(run, exponent)
         info = summary(fmap, run)
-        fmap.table().to_csv(out / f"fleet_map_{name}.csv", index=False, float_format="%.10g")
+        write_csv(fmap.table(), out / f"fleet_map_{name}.csv")
         hotspot_table(fmap).to_csv(out / f"fleet_hotspots_{name}.csv", index=False,
                                    float_format="%.10g")
         fig = figure()

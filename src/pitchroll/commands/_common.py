@@ -68,6 +68,11 @@ def handle_errors(func: F) -> F:
                  "pitchroll.limits for the sizes pitchroll accepts)")
         except RecursionError:
             fail("the input is nested too deeply to read (a recursive or hostile file)")
+        except RuntimeError as exc:
+            if not str(exc).startswith("NetCDF:"):  # netCDF4's errors, e.g. on a full disk
+                raise
+            fail(f"writing a NetCDF file failed ({exc}): is the disk full or the folder "
+                 "not writable? The file was not written")
         except ValueError as exc:
             if "not JSON compliant" not in str(exc):  # json.dumps(..., allow_nan=False)
                 raise

@@ -20,6 +20,7 @@ from pitchroll.commands._common import (
     vehicle_file_option,
     vehicle_model_options,
 )
+from pitchroll.numbers import NUMBER
 
 
 @click.command("batch")
@@ -50,7 +51,7 @@ from pitchroll.commands._common import (
     help="A fleet TOML file instead of one vehicle: per section the fleet summary (fleet.csv) "
     "and the worst stretches of all sections ranked (worst_stretches.csv); docs/fleets.md.",
 )
-@click.option("--exponent", type=float, default=None,
+@click.option("--exponent", type=NUMBER, default=None,
               help="With --fleet: damage exponent n of the aggregate force [-] [default: 4].")
 @solver_option("spectral", "nonlinear")
 @quiet_option

@@ -95,3 +95,42 @@ def test_table_states_the_tolerance_column(road: RoadProfile) -> None:
     text = wim.wim_assessment(run, AT, half_width_m=2.0).table()
     head = next(ln for ln in text.splitlines() if ln.startswith("type"))
     assert "95 % within +- [%]" in head
+
+
+def test_stretch_goes_across_the_end_of_a_periodic_loop() -> None:
+    """Rolling a periodic road rolls every load exactly: a scale 10 m before the end of the
+    rolled loop sees what one at the same place of the original sees, the whole +-30 m
+    stretch included (across the end), and the best place is the same place."""
+    n = 8000
+    x = np.arange(n) * DX
+    z = synthesize(n * DX, DX, iso_class="C", coherence="isotropic", seed=9,
+                   band_cycles_per_m=(0.01, 2.0)).elevation_m[:, :n]
+    shift = 1600  # samples
+    base = RoadProfile(z, DX, source="loop")
+    rolled = RoadProfile(np.roll(z, shift, axis=1), DX, source="rolled loop")
+    at = x[-1] - 10.0  # on the rolled loop
+    runs = []
+    for road in (base, rolled):
+        fl = fleet.Fleet(entries=(fleet.FleetEntry(
+            label="tandem", vehicle=SEED, model="bicycle", spacing_m=1.3,
+            cases=(fleet.Case(1.0, 80 / 3.6, 2.0), fleet.Case(1.0, 60 / 3.6, 1.0))),))
+        runs.append(fleet.run_fleet(road, fl, boundary="periodic", footprint_m=0.0, workers=1))
+    a = wim.wim_assessment(runs[0], (at - shift * DX) % (n * DX), half_width_m=30.0)
+    b = wim.wim_assessment(runs[1], at, half_width_m=30.0)
+    assert b.stretch_x_m.size == a.stretch_x_m.size == round(60 / DX) + 1
+    assert b.stretch_x_m[-1] > x[-1]  # the stretch runs across the end
+    np.testing.assert_allclose(b.stretch_gvw_mean, a.stretch_gvw_mean, atol=1e-10)
+    np.testing.assert_allclose(b.stretch_gvw_std, a.stretch_gvw_std, atol=1e-10)
+    assert b.best_at_m == pytest.approx((a.best_at_m + shift * DX) % (n * DX))
+    assert 0 <= b.best_at_m < n * DX
+    for key in ("axle_ratio", "gvw_error"):
+        assert b.per_type["fleet"][key]["rms"] == pytest.approx(
+            a.per_type["fleet"][key]["rms"], rel=1e-9)
+    # on the closed boundary the road is not a loop: the stretch stops at the map's end
+    closed = fleet.run_fleet(rolled, runs[1].fleet, boundary="closed", footprint_m=0.0,
+                             workers=1)
+    lo, hi = fleet.common_range(closed.passages)
+    end = (hi - 1) * DX
+    c = wim.wim_assessment(closed, end - 10.0, half_width_m=30.0)
+    assert c.stretch_x_m[-1] == pytest.approx(end)
+    assert c.stretch_x_m.size == round(40 / DX) + 1

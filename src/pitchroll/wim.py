@@ -20,7 +20,8 @@ ASTM E1318's tolerances and COST 323's accuracy intervals, symmetric about zero;
 error is its ratio less 1) are given per vehicle type and for the fleet [ASTM1318]_; along
 X +- :data:`WIM_HALF_WIDTH_M` the fleet's GVW error mean and standard deviation at every
 position, and the position with the smallest root mean square GVW error
-(sqrt(mean^2 + std^2)): where the scale would be best placed.
+(sqrt(mean^2 + std^2)): where the scale would be best placed. On a ``periodic`` loop the
+stretch goes on across the loop's end; elsewhere it stops at the map's ends.
 
 Limits. This predicts the dynamic-load part of the WIM error only: the part the road's
 unevenness causes through the vehicles' dynamics. The sensor's own error, calibration,
@@ -145,11 +146,14 @@ class WimAssessment:
         error: the ratio less 1 for ``axle_ratio``) and ``p95_abs`` (95th percentile of the
         error's size) [-] (errors as fractions: 0.05 = 5 %).
     stretch_x_m : ndarray
-        Positions X +- half width [m].
+        Positions X +- half width [m], within the map; on a ``periodic`` loop the stretch
+        goes on across the loop's end, its positions continued past the end (or before
+        the start: the same place plus or minus the loop's length).
     stretch_gvw_mean, stretch_gvw_std, stretch_axle_std : ndarray
         Fleet GVW error mean and std, axle ratio std at each position [-].
     best_at_m : float
-        Position of the smallest root-mean-square GVW error in the stretch [m].
+        Position of the smallest root-mean-square GVW error in the stretch [m] (on the
+        loop: its place on the map).
     """
 
     at_m: float
@@ -215,12 +219,13 @@ class WimAssessment:
         return "\n".join(lines)
 
 
-def _wim_samples(run: FleetRun, lo: int, hi: int) -> list[dict[str, Any]]:
-    """Per passage: axle ratio, GVW error and group errors at positions lo..hi-1 (lattice)."""
+def _wim_samples(run: FleetRun, cells: NDArray[np.int64]) -> list[dict[str, Any]]:
+    """Per passage: axle ratio, GVW error and group errors at the lattice positions
+    `cells` (in that order)."""
     samples = []
     for p in run.passages:
-        s = lo - p.loads.first_index
-        loads = np.maximum(p.loads.load_N[:, s: s + hi - lo], 0.0)  # a scale feels no tension
+        # a scale feels no tension
+        loads = np.maximum(p.loads.load_N[:, cells - p.loads.first_index], 0.0)
         axles = _axles(p.loads)
         inst = np.vstack([loads[a].sum(axis=0) for a in axles])
         static = np.array([p.loads.static_load_N[a].sum() for a in axles])
@@ -264,9 +269,17 @@ def wim_assessment(run: FleetRun, at_m: float,
     i_at = int(round((at_m - p0.x0_m) / p0.dx_m))
     i_at = min(max(i_at, lo), hi - 1)
     span = int(round(half_width_m / p0.dx_m))
-    s_lo, s_hi = max(lo, i_at - span), min(hi, i_at + span + 1)
-    samples = _wim_samples(run, s_lo, s_hi)
-    j = i_at - s_lo
+    n = hi - lo
+    if run.boundary == "periodic":  # a loop: the stretch goes on across the end
+        span = min(span, (n - 1) // 2)
+        steps = np.arange(-span, span + 1)
+        cells = lo + (i_at - lo + steps) % n
+        chainage = i_at + steps  # along the loop, continued past its end (or start)
+    else:
+        cells = np.arange(max(lo, i_at - span), min(hi, i_at + span + 1))
+        chainage = cells
+    samples = _wim_samples(run, cells)
+    j = int(np.flatnonzero(chainage == i_at)[0])
     names = [e.label for e in run.fleet.entries]
     per_type: dict[str, Any] = {}
     for key, members in [*((n, [s for s in samples if s["entry"] == i])
@@ -304,11 +317,12 @@ def wim_assessment(run: FleetRun, at_m: float,
     rw = rw / rw.sum()
     r_mean = rw @ ratios
     a_std = np.sqrt(np.maximum(rw @ (ratios - r_mean) ** 2, 0.0))
-    x = np.asarray(p0.x0_m + p0.dx_m * np.arange(s_lo, s_hi), dtype=float)
+    x = np.asarray(p0.x0_m + p0.dx_m * chainage, dtype=float)
     best = int(np.argmin(g_mean**2 + g_std**2))
     return WimAssessment(at_m=float(x[j]), per_type=per_type, stretch_x_m=x,
                          stretch_gvw_mean=g_mean, stretch_gvw_std=g_std,
-                         stretch_axle_std=a_std, best_at_m=float(x[best]),
+                         stretch_axle_std=a_std,
+                         best_at_m=float(p0.x0_m + p0.dx_m * cells[best]),
                          source=run.profile.source)
 
 

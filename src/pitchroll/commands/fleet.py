@@ -82,6 +82,9 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
     parent = out.parent if str(out.parent) else Path(".")
     if not parent.is_dir():
         raise OptionError(f"option --out: the folder {parent} does not exist")
+    from pitchroll.export import check_outputs  # not ., .., /, nor a folder holding an input
+
+    check_outputs(folders=[("--out", out)], inputs=[*profiles, fleet_path])
     fleet = fl.load_fleet(fleet_path)
     roads = [read_profile_file(p, units) for p in profiles]  # all read before any solving
     footprint = footprint_from_context()

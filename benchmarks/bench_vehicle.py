@@ -1,18 +1,28 @@
 """Time a whole vehicle: the 5-axle 3-D tractor-semitrailer (``vbi2d-2a3-3d``, 15 DOF, 10
 wheels) on a 2^18-sample two-track profile at 80 km/h, closed boundary.
 
-Measured in this process (best of a few repeats), each against a baseline of the same run:
+Measured in this process, each against a baseline of the same run (best of a few
+repeats; ``multibody.analyze`` and ``lsim`` timed in alternation, so that a changing load
+on the machine weighs on both alike; wall time, and the main thread's CPU time, which a
+busy machine inflates less):
 
-- ``multibody.analyze`` against the two-contact ``spectral.analyze`` (axle model) on the
-  same profile (target: within 3x);
+- ``multibody.analyze`` (body outputs included, as the command line computes them) against
+  the two-contact ``spectral.analyze`` (axle model) on the same profile (target: within 3x);
+- where its time goes: set-up, road spectrum, the one pass over frequency blocks (wheel
+  inputs, solve, Parseval sums, body cross-spectra), the lift-off check (ten
+  single-precision inverse transforms of the loop's length);
 - against a plain batched generic solve per frequency of the same model
   (``numpy.linalg.solve`` of the 15 x 15 system, :func:`multibody.generic_force_spectra`);
 - against ``scipy.signal.lsim`` of the same model's state space (target: >= 20x);
+- the modal form (``A = V diag(lambda) V^-1``, ``H = Cf V diag(1/(i w - lambda)) V^-1 B +
+  Df + i w Ef``) as an alternative to the structured solve: its time on the 3-D truck, and
+  on every preset its eigenvector condition number, closest eigenvalue pair and agreement
+  with the direct solve (it is not used by the library: see the figures);
+- the transform lengths: the closed loop's length against a 5-smooth one just below it;
 - a 100-value stiffness sweep (axle 3) through ``multibody.sweep_points`` (one conditioning
   and road spectrum, shared wheel inputs, no body outputs) against 100 single ``analyze``
   calls;
-- whole ``pitchroll analyze`` processes (``--json``), whole vehicle against the axle model,
-  when the CLI takes whole vehicles.
+- whole ``pitchroll analyze`` processes (``--json``), whole vehicle against the axle model.
 
 Run: ``.venv/bin/python benchmarks/bench_vehicle.py [--quick]`` (``--quick``: 2^16 samples).
 """
@@ -24,7 +34,9 @@ import sys
 import tempfile
 import time
 import warnings
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -33,7 +45,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _common import N_SAMPLES, best_of, two_track_road, write_road  # noqa: E402
 
 from pitchroll import multibody, spectral  # noqa: E402
-from pitchroll.assembly import assemble, load_whole_vehicle  # noqa: E402
+from pitchroll.assembly import assemble, load_whole_vehicle, preset_names  # noqa: E402
 from pitchroll.vehicle import preset  # noqa: E402
 
 SPEED = 80 / 3.6
@@ -48,11 +60,9 @@ def generic(road, v):  # type: ignore[no-untyped-def]
     return spectral.statistics(rs, forces, SPEED)[0]
 
 
-def lsim(road, v):  # type: ignore[no-untyped-def]
-    """The same model through scipy.signal.lsim (force outputs without the z' feedthrough,
-    which lsim cannot take; the wheels' delayed, filtered inputs prepared beforehand)."""
+def lsim_inputs(road, v):  # type: ignore[no-untyped-def]
+    """The model's state space and the wheels' delayed, filtered inputs in time."""
     from scipy.signal import StateSpace
-    from scipy.signal import lsim as scipy_lsim
 
     st = multibody.setup(road, v, SPEED)
     rs = spectral.road_spectrum(st)
@@ -60,9 +70,35 @@ def lsim(road, v):  # type: ignore[no-untyped-def]
     u = np.fft.irfft(z, n=rs.n_fft, axis=-1)
     ss = multibody.state_space(v)
     t = np.arange(u.shape[1]) * st.dx_m / SPEED
-    t0 = time.perf_counter()
-    _, y, _ = scipy_lsim(StateSpace(ss["A"], ss["B"], ss["Cf"], ss["Df"]), u.T, t)
-    return time.perf_counter() - t0, y
+    return StateSpace(ss["A"], ss["B"], ss["Cf"], ss["Df"]), u.T, t
+
+
+def timed(func: Callable[[], Any]) -> tuple[float, float]:
+    """Wall time [s] and the calling thread's CPU time [s] of one call."""
+    w0, c0 = time.perf_counter(), time.thread_time()
+    func()
+    return time.perf_counter() - w0, time.thread_time() - c0
+
+
+def modal_force_spectra(v, omega, z, block=2048):  # type: ignore[no-untyped-def]
+    """Force spectra by the modal form of the first-order system: with ``A = V diag(lambda)
+    V^-1``, ``F = Cf V diag(1 / (i w - lambda)) V^-1 B Z + (Df + i w Ef) Z``, two complex
+    products per block of frequencies. Returns the spectra, cond(V) and the smallest
+    distance between two eigenvalues relative to the largest modulus."""
+    ss = multibody.state_space(v)
+    lam, V = np.linalg.eig(ss["A"])
+    G = np.linalg.solve(V, ss["B"])
+    H = ss["Cf"] @ V
+    gap = np.abs(lam[:, None] - lam[None, :])
+    gap[np.diag_indices(lam.size)] = np.inf
+    out = np.empty((v.n_wheels, omega.size), dtype=complex)
+    for a in range(0, omega.size, block):
+        sl = slice(a, a + block)
+        iw = 1j * omega[sl]
+        U = G @ z[:, sl]
+        U /= iw - lam[:, None]
+        out[:, sl] = H @ U + ss["Df"] @ z[:, sl] + iw * (ss["Ef"] @ z[:, sl])
+    return out, float(np.linalg.cond(V)), float(gap.min() / np.abs(lam).max())
 
 
 def cli(args: list[str]) -> float:
@@ -80,18 +116,104 @@ def main() -> None:
     axle = preset("seed-truck-axle")
     print(f"whole vehicle vbi2d-2a3-3d ({v.M.shape[0]} DOF, {v.n_wheels} wheels), {n} samples "
           "x 2 tracks, 80 km/h, closed boundary")
-    t_v = best_of(lambda: multibody.analyze(road, v, SPEED, histories=False))
-    t_2 = best_of(lambda: spectral.analyze(road, axle, "axle", SPEED, histories=False))
-    print(f"  multibody.analyze {t_v * 1e3:8.1f} ms   two-contact analyze (axle) "
-          f"{t_2 * 1e3:8.1f} ms   ratio {t_v / t_2:5.2f}x (target <= 3x)")
+
+    def analyze() -> Any:
+        return multibody.analyze(road, v, SPEED, histories=False)
+
+    analyze()
+    system, u, t = lsim_inputs(road, v)
+    from scipy.signal import lsim
+
+    runs: dict[str, list[tuple[float, float]]] = {"analyze": [], "axle": [], "lsim": []}
+    for _ in range(3):  # in alternation: the same load on all three
+        for _ in range(3):
+            runs["analyze"].append(timed(analyze))
+            runs["axle"].append(timed(lambda: spectral.analyze(road, axle, "axle", SPEED,
+                                                               histories=False)))
+        runs["lsim"].append(timed(lambda: lsim(system, u, t)))
+    best = {k: (min(x[0] for x in r), min(x[1] for x in r)) for k, r in runs.items()}
+    (t_v, c_v), (t_2, c_2), (t_l, c_l) = best["analyze"], best["axle"], best["lsim"]
+    print(f"  multibody.analyze {t_v * 1e3:7.1f} ms (CPU {c_v * 1e3:6.1f} ms)   two-contact "
+          f"analyze (axle) {t_2 * 1e3:6.1f} ms (CPU {c_2 * 1e3:6.1f} ms)   ratio "
+          f"{t_v / t_2:4.2f}x, CPU {c_v / c_2:4.2f}x (target <= 3x)")
+    print(f"  scipy.signal.lsim (the simulation alone) {t_l:6.2f} s (CPU {c_l:5.2f} s)   "
+          f"ratio {t_l / t_v:5.1f}x, CPU {c_l / c_v:5.1f}x (target >= 20x)")
+
+    # where the time goes
+    st = multibody.setup(road, v, SPEED)
+    rs = spectral.road_spectrum(st)
+    omega = rs.kappa_rad_per_m * SPEED
+    core = multibody._Core([v])
+    inputs = multibody._WheelInputs(rs, v, v.wheel_footprint_m, multibody.PASS_BLOCK)
+    weights = multibody._parts_weights(rs, omega, True)
+    sums = multibody._periodic_pass(rs, core, [inputs], omega, multibody.PASS_BLOCK, weights)
+    stages = {
+        "set-up": lambda: multibody.setup(road, v, SPEED),
+        "road spectrum": lambda: spectral.road_spectrum(st),
+        "one pass (inputs, solve, sums, body)": lambda: multibody._periodic_pass(
+            rs, core, [inputs], omega, multibody.PASS_BLOCK, weights),
+        "lift-off check (10 inverse FFTs)": lambda: multibody._lift_off(
+            sums["spectra32"][0], rs.n_fft, 0, rs.n_data, v.static_load_N),
+    }
+    parts = []
+    for name, func in stages.items():
+        cpu = min(timed(func)[1] for _ in range(5))
+        parts.append(f"{name} {cpu * 1e3:.1f}")
+    print("  of which (CPU ms): " + "; ".join(parts))
+
     t_g = best_of(lambda: generic(road, v), repeats=2)
-    ref = multibody.analyze(road, v, SPEED, histories=False)
+    ref = analyze()
     diff = np.max(np.abs(generic(road, v) / ref.force_std_N - 1))
     print(f"  generic batched 15 x 15 solve {t_g * 1e3:8.1f} ms   ratio {t_g / t_v:5.1f}x "
           f"(forces agree to {diff:.1e})")
-    t_l, _ = lsim(road, v)
-    print(f"  scipy.signal.lsim (the simulation alone) {t_l:8.2f} s   ratio {t_l / t_v:5.1f}x "
-          "(target >= 20x)")
+
+    # the modal form, timed on the 3-D truck and checked on every preset
+    z = multibody.wheel_spectra(rs, v, v.wheel_footprint_m)
+    t_m = min(timed(lambda: modal_force_spectra(v, omega, z))[1] for _ in range(2))
+    t_core = min(timed(lambda: multibody.core_response(omega, [v], z))[1] for _ in range(2))
+    print(f"  modal form: the force spectra alone {t_m * 1e3:.1f} ms CPU against "
+          f"{t_core * 1e3:.1f} ms for the structured solve (forces, core coordinates and "
+          "strokes)")
+    small = two_track_road(2**13)
+    for name in preset_names():
+        p = assemble(load_whole_vehicle(name))
+        s = multibody.setup(small, p, SPEED, boundary="periodic")  # pitch plane: track 1
+        r = spectral.road_spectrum(s)
+        om = r.kappa_rad_per_m * SPEED
+        zw = multibody.wheel_spectra(r, p, p.wheel_footprint_m)
+        direct = multibody.generic_force_spectra(om, p, zw)
+        modal, cond, gap = modal_force_spectra(p, om, zw)
+        err = np.abs(modal - direct).max() / np.abs(direct).max()
+        print(f"    {name:20s} cond(V) {cond:8.1e}  closest eigenvalues {gap:8.1e} of |lambda| "
+              f"max  modal - direct {err:8.1e} of the largest force component")
+
+    # transform lengths: the closed loop's against a 5-smooth one just below it
+    def smooth5_below(m: int) -> int:
+        best_len = 1
+        p2 = 1
+        while p2 <= m:
+            p3 = p2
+            while p3 <= m:
+                p5 = p3
+                while p5 <= m:
+                    best_len = max(best_len, p5)
+                    p5 *= 5
+                p3 *= 3
+            p2 *= 2
+        return best_len
+
+    loop = rs.n_fft
+    other = smooth5_below(loop)
+    lengths = []
+    for m in (loop, other):
+        x32 = np.ones((v.n_wheels, m // 2 + 1), dtype=np.complex64)
+        x64 = np.ones((2, m))
+        inv = min(timed(lambda: np.fft.irfft(x32, n=m, axis=-1))[1] for _ in range(3))  # noqa: B023
+        fwd = min(timed(lambda: np.fft.rfft(x64, axis=-1))[1] for _ in range(3))  # noqa: B023
+        lengths.append(f"{m}: 10 single-precision inverse {inv * 1e3:.1f} ms, 2 forward "
+                       f"{fwd * 1e3:.1f} ms")
+    print("  transform lengths (CPU): the loop's " + "; a 5-smooth ".join(lengths))
+
     desc = load_whole_vehicle("vbi2d-2a3-3d")
     values = np.linspace(4e5, 1.2e6, 100)
     vehicles = [assemble(desc.with_values({"axle.3.suspension_stiffness": float(k)}))
@@ -108,12 +230,8 @@ def main() -> None:
           f"{t_single:6.2f} s, ratio {t_single / t_many:4.2f}x (DLC equal to {same:.1e})")
     with tempfile.TemporaryDirectory() as tmp:
         path = write_road(Path(tmp) / "road.csv", n)
-        try:
-            t_cv = min(cli([str(path), "--vehicle", "vbi2d-2a3-3d", "--speed", "80"])
-                       for _ in range(2))
-        except subprocess.CalledProcessError as exc:
-            print(f"  whole process: the CLI does not take whole vehicles yet ({exc.stderr!r})")
-            return
+        t_cv = min(cli([str(path), "--vehicle", "vbi2d-2a3-3d", "--speed", "80"])
+                   for _ in range(2))
         t_c2 = min(cli([str(path), "--model", "axle", "--speed", "80"]) for _ in range(2))
         print(f"  whole process: pitchroll analyze whole vehicle {t_cv:6.2f} s, axle model "
               f"{t_c2:6.2f} s, ratio {t_cv / t_c2:4.2f}x (target <= 3x)")

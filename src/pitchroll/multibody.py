@@ -25,6 +25,16 @@ periodic boundaries follow from the weighted cross-spectral matrices of q
 (Kz + i w Cz) Z`` (:func:`generic_force_spectra`) is the independent check and the
 benchmark's baseline.
 
+On the periodic boundaries without histories, :func:`analyze` runs wheel inputs, solve,
+Parseval sums and body cross-spectra in one pass over blocks of frequencies
+(:func:`_periodic_pass`) and keeps only what the lift-off check transforms back: the force
+spectra in single precision. (The modal form of the first-order system, ``H = Cf V
+diag(1 / (i w - lambda)) V^-1 B + Df + i w Ef``, costs its 30 modes times 10 inputs and
+10 outputs per frequency and measured far slower than this structured solve, and the
+presets' eigenvectors are ill-conditioned (cond(V) 1e6-2e7, repeated eigenvalues of
+identical left and right wheels): it is not used; ``benchmarks/bench_vehicle.py`` times
+it.)
+
 Boundaries and statistics are those of the two-contact models (:mod:`pitchroll.boundary`,
 :func:`pitchroll.spectral.statistics`). For ``lead-in`` the lead-in adds the last wheel's
 distance x_max (it reaches the first sample last) and the zero pad covers x_max, so the
@@ -32,11 +42,14 @@ delayed inputs wrap around onto flat road only.
 
 Time domain (:func:`simulate`): the same reduced equations in state space
 ``x = (q, M q' - Cz z)`` (as :func:`pitchroll.model.state_space`), each wheel's input the
-cubic spline through the delayed (and footprint-filtered) track, discretized exactly for
-the piecewise-cubic input (:func:`pitchroll.timedomain._cubic_hold`) and run mode by mode;
+cubic spline through the delayed (and footprint-filtered) track
+(:class:`pitchroll.timedomain.SampledSpline`), discretized exactly for the piecewise-cubic
+input (:func:`pitchroll.timedomain._cubic_hold`) and run mode by mode;
 ``periodic``/``closed`` are solved for the periodic steady state exactly (per mode,
 ``xi_0 = xi_N / (1 - lambda^N)``, the limit of driving the loop until every mode has
-decayed), ``lead-in`` from rest.
+decayed), ``lead-in`` from rest. The body outputs are further outputs of the same
+simulation (:func:`body_output_rows`: displacements r q, accelerations from the state
+equation).
 """
 
 from __future__ import annotations
@@ -631,9 +644,10 @@ def analyze_many(
     return out
 
 
-#: Single-precision force spectra elements kept at once for the lift-off check (bounds the
-#: parameter sets of a sweep solved together on the periodic boundaries).
-LIFT_CHECK_ELEMENTS = 1 << 23
+#: Single-precision force spectra elements kept at once for the lift-off check: bounds the
+#: parameter sets of a sweep solved together on the periodic boundaries (one at a time for
+#: long profiles, where batching them measured slower: its working set leaves the cache).
+LIFT_CHECK_ELEMENTS = 1 << 20
 #: Frequencies per block of :func:`_periodic_pass` for one parameter set (its working set,
 #: a few arrays of wheels x block, stays in a core's cache: measured fastest).
 PASS_BLOCK = 2048

@@ -157,3 +157,27 @@ def test_handler_keeps_other_value_errors_visible() -> None:
 
     result = CliRunner().invoke(boom, [])
     assert isinstance(result.exception, ValueError)
+
+
+# ---------------------------------------------------------------- names and folders
+def test_non_utf8_vehicle_and_fleet_names_refused(tmp_path: Path, road: Path) -> None:
+    from importlib import resources
+
+    text = resources.files("pitchroll.data").joinpath("vehicles", "vbi2d-2a3-3d.toml")
+    bad_vehicle = os.fsdecode(os.fsencode(tmp_path) + b"/\xff.toml")
+    Path(bad_vehicle).write_text(text.read_text())
+    refused(["analyze", str(road), "--vehicle", bad_vehicle, "--speed", "80"],
+            "\\xff.toml", "not valid UTF-8")
+    bad_fleet = os.fsdecode(os.fsencode(tmp_path) + b"/\xfe.toml")
+    Path(bad_fleet).write_text('[fleet]\n[[fleet.vehicle]]\nvehicle = "city-bus"\n'
+                               'count = 1\nspeed_kmh = 50.0\n')
+    refused(["batch", str(road), "--fleet", bad_fleet, "--out", str(tmp_path / "b")],
+            "\\xfe.toml", "not valid UTF-8")
+    assert not (tmp_path / "b").exists()
+
+
+@pytest.mark.parametrize("out", [".", "..", "/"])
+def test_fleet_out_never_the_working_folder(road: Path, out: str) -> None:
+    refused(["fleet", str(road), "--out", out, "--fleet",
+             str(Path(__file__).parents[1] / "src/pitchroll/data/fleets/example.toml")],
+            f"--out {out}")

@@ -10,7 +10,7 @@ import os
 import stat
 from pathlib import Path
 
-from pitchroll.errors import ProfileError
+from pitchroll.errors import PitchrollError, ProfileError
 from pitchroll.limits import _bytes
 
 
@@ -128,7 +128,8 @@ def _nesting(text: str) -> int:
 def read_toml(p: Path, what: str, error: type[Exception]) -> dict[str, object]:
     """Read a TOML file (a vehicle or a fleet) through the checks every reader makes.
 
-    Only a regular file of at most :data:`pitchroll.limits.MAX_TOML_BYTES`; UTF-8 text, with
+    Only a name that is valid UTF-8 and a regular file of at most
+    :data:`pitchroll.limits.MAX_TOML_BYTES`; UTF-8 text, with
     or without a byte-order mark (UTF-16/UTF-32 and binary data are named as such); nesting
     of at most :data:`MAX_TOML_NESTING` arrays or inline tables (deeper nesting overflows
     Python's TOML parser). Every failure is one line of `error` naming the file.
@@ -144,8 +145,13 @@ def read_toml(p: Path, what: str, error: type[Exception]) -> dict[str, object]:
     """
     import tomllib
 
+    from pitchroll.export import check_name
     from pitchroll.limits import MAX_TOML_BYTES
 
+    try:  # a name that is not UTF-8 is refused as for every other input (issue 14)
+        check_name(p)
+    except PitchrollError as exc:
+        raise error(str(exc)) from None
     check_regular_file(p, f"{what} TOML", error, MAX_TOML_BYTES)
     try:
         raw = p.read_bytes()

@@ -308,7 +308,7 @@ def condition(
         chunks = [(a, min(a + CHUNK_SAMPLES, n)) for a in range(0, n, CHUNK_SAMPLES)]
 
         def centred(a: int, b: int) -> NDArray[np.float64]:
-            return profile.dx_m * (np.arange(a, b) - 0.5 * (n - 1))
+            return np.asarray(profile.dx_m * (np.arange(a, b) - 0.5 * (n - 1)), dtype=float)
 
         xx = sum(float(np.square(centred(a, b)).sum()) for a, b in chunks)
         for row, track in zip(workspace, tracks, strict=True):
@@ -349,6 +349,8 @@ def condition(
         want = min(CLOSURE_M, CLOSURE_FRACTION * profile.length_m)
         n_min = max(8, int(round(want / profile.dx_m)))
         loop = _smooth_length_below(n - n_min)  # a fast, even transform size
+        if n - loop > n // 4:  # too few samples for an even loop (33, 35, 43): an odd one
+            loop = _smooth_below(n - n_min)
         n_fade = n - loop
         if n_fade > n // 4:
             raise ProfileError(

@@ -341,15 +341,15 @@ def _fast_table(
     zs = np.empty((ncol - 1, capacity))
     n = 0
     # every buffer of the read from malloc (pyarrow's default pool, mimalloc, would keep
-    # what it frees for later), given back to the system when the read is over
-    default_pool = pa.default_memory_pool()
-    pa.set_memory_pool(pa.system_memory_pool())
+    # what it frees for later), given back to the system when the read is over; the pool
+    # is passed to each pyarrow object, not set process-wide (reads in other threads)
+    pool = pa.system_memory_pool()
     try:
         with open(p, "rb") as fh:
             fh.seek(start)
             source: IO[bytes] | pa.NativeFile
             if plain:  # clean CSV at both ends: pyarrow reads the file itself
-                source = pa.OSFile(str(p))
+                source = pa.OSFile(str(p), memory_pool=pool)
                 source.seek(start)
             else:
                 source = io.BufferedReader(_Cleaned(fh, delimiter, decimal_comma), BLOCK_BYTES)
@@ -357,7 +357,7 @@ def _fast_table(
                                     read_options=read_options, parse_options=parse_options,
                                     convert_options=convert_options,
                                     # malloc, not pyarrow's caching pool: freed blocks go back
-                                    memory_pool=pa.system_memory_pool())
+                                    memory_pool=pool)
             for batch in reader:
                 rows = batch.num_rows
                 if n + rows > xs.size:
@@ -382,7 +382,6 @@ def _fast_table(
     except (pa.ArrowException, _Fallback, ValueError, OSError):
         return None
     finally:
-        pa.set_memory_pool(default_pool)
         _give_back_freed_memory()
     if n == 0:
         return None
@@ -397,9 +396,11 @@ def _give_back_freed_memory() -> None:
     import ctypes
 
     try:
-        ctypes.CDLL(None).malloc_trim(0)  # the process's own symbols: libc's, if glibc
-    except (OSError, AttributeError):
-        pass
+        trim = ctypes.CDLL(None).malloc_trim  # the process's own symbols: libc's, if glibc
+    except (OSError, AttributeError, TypeError):  # no such symbol; CDLL(None) on Windows
+        return
+    trim.argtypes = [ctypes.c_size_t]
+    trim(0)
 
 
 def _compact(zs: NDArray[np.float64], n: int) -> NDArray[np.float64]:

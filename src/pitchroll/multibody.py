@@ -441,7 +441,10 @@ class _Core:
         solve_symmetric(entries, [rhs[:, i] for i in range(nc)], out=q)
         pq = _real_matmul(self.rows, q)  # (P, nw, f): each slot's parent point
         forces = gain  # reused: the loads are no longer needed
-        strokes = np.zeros((P, nw, n_f), dtype=complex) if stroke else None
+        strokes = None
+        if stroke:  # 0 on beams: no suspension
+            strokes = (np.empty if nw == self.n_corner else np.zeros)((P, nw, n_f),
+                                                                     dtype=complex)
         for k, (a, b) in enumerate(self.spans):
             if k >= nk:
                 np.subtract(z[:, a:b], pq[:, a:b], out=forces[:, a:b])
@@ -725,8 +728,11 @@ def _lift_off(spectra32: NDArray[np.complex64], n_fft: int, first: int, n_data: 
     single precision (ample to tell a total load <= 0: a relative error of 1e-7), as
     :func:`pitchroll.tire.lift_off_fraction` without widening the samples."""
     check = np.fft.irfft(spectra32, n=n_fft, axis=-1)[..., first:n_data]
-    return np.asarray(np.count_nonzero(check <= -static_N.astype(np.float32)[:, None],
-                                       axis=-1) / check.shape[-1], dtype=float)
+    limit = -static_N.astype(np.float32)
+    lift = np.zeros(check.shape[0])
+    for w in np.flatnonzero(check.min(axis=-1) <= limit):  # counted where it happens only
+        lift[w] = np.count_nonzero(check[w] <= limit[w]) / check.shape[-1]
+    return lift
 
 
 def _periodic_result(

@@ -135,7 +135,7 @@ def test_usage_errors_are_one_line(road: Path) -> None:
 # ---------------------------------------------------------------- the handler's last lines
 @pytest.mark.parametrize(("exc", "words"), [
     (RecursionError("maximum recursion depth exceeded"), "nested too deeply"),
-    (ValueError("Out of range float values are not JSON compliant: nan"), "not a finite"),
+    (ValueError("Out of range float values are not JSON compliant: nan"), "JSON was not"),
 ])
 def test_handler_turns_escapes_into_one_line(exc: BaseException, words: str) -> None:
     @click.command()

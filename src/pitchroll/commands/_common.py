@@ -77,7 +77,7 @@ def handle_errors(func: F) -> F:
             if "not JSON compliant" not in str(exc):  # json.dumps(..., allow_nan=False)
                 raise
             fail("the result holds a value that is not a finite number (NaN or infinity); "
-                 "it was not written")
+                 "its JSON was not written")
         except KeyboardInterrupt:
             click.echo("pitchroll: interrupted", err=True)
             sys.exit(130)

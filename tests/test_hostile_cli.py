@@ -181,3 +181,10 @@ def test_fleet_out_never_the_working_folder(road: Path, out: str) -> None:
     refused(["fleet", str(road), "--out", out, "--fleet",
              str(Path(__file__).parents[1] / "src/pitchroll/data/fleets/example.toml")],
             f"--out {out}")
+
+
+def test_sweep_combination_that_is_no_vehicle_names_the_point(road: Path) -> None:
+    """Each value alone is a vehicle; together axle 3 lands 0.2 m behind axle 2."""
+    args = [*SWEEP[:1], str(road), *SWEEP[1:], "--set", "axle.2.x=3,9", "--set",
+            "axle.3.x=10.6,9.2"]
+    refused(args, "--set: the point axle.2.x=9, axle.3.x=9.2", "0.3 m apart")

@@ -325,3 +325,28 @@ def test_pitch_plane_copy_drops_roll_fields() -> None:
     assert plane.track_width is None and all(b.roll_inertia is None for b in plane.body)
     assert [a.x for a in plane.axle] == [a.x for a in desc.axle]
     assert plane.weight_N == desc.weight_N
+
+
+@HOSTILE
+@given(
+    key=st.one_of(
+        st.sampled_from(["track_width", "name", "wheel_paths", "body.1.mass", "body.2.x",
+                         "axle.3.x", "axle.1.tire_stiffness", "group.1.mass", "body.0.mass",
+                         "body.9.mass", "axle.-1.x", "axle.1.x.y", "axle.01.x",
+                         "body.2.hitch", "axle.1.colour", "", "..", "axle..x"]),
+        st.text(max_size=16)),
+    value=VALUES,
+)
+def test_with_values_gives_a_vehicle_or_one_line(key: str, value: Any) -> None:
+    """:meth:`WholeVehicle.with_values` (``sweep --set``) with any key and value: a checked
+    vehicle or one VehicleError line."""
+    desc = load_whole_vehicle("vbi2d-2a3-3d")
+    try:
+        changed = desc.with_values({key: value})
+    except VehicleError as exc:
+        _one_line_naming(exc, "vehicle")
+        return
+    try:
+        _accepted_is_physical(changed)
+    except VehicleError as exc:
+        _one_line_naming(exc, "vehicle")

@@ -305,14 +305,15 @@ class WholeVehicle(_Table):
                 continue
             if len(parts) != 3 or parts[0] not in ("body", "axle", "group"):
                 raise VehicleError(
-                    f"vehicle: cannot set '{key}'; use body.N.field, axle.N.field, "
+                    f"vehicle: cannot set {key!r}; use body.N.field, axle.N.field, "
                     "group.N.field or track_width"
                 )
             table, index, name = parts
             rows = data[table]
             if not index.isdigit() or not 1 <= int(index) <= len(rows):
+                shown = index if index.isdigit() else repr(index)
                 raise VehicleError(
-                    f"vehicle: '{key}': there is no {table} {index} (1-{len(rows)})"
+                    f"vehicle: {key!r}: there is no {table} {shown} (1-{len(rows)})"
                 )
             rows[int(index) - 1][name] = value
         if data["wheel_paths"] == 1 and self.wheel_paths == 2:

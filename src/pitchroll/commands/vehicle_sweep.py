@@ -88,6 +88,7 @@ def run(
     from pitchroll import multibody
     from pitchroll.assembly import load_whole_vehicle
     from pitchroll.commands._common import emit_json, read_profile_file
+    from pitchroll.errors import VehicleError
     from pitchroll.export import atomic_path, check_outputs
 
     grid = parse_sets(sets)
@@ -103,9 +104,12 @@ def run(
     for path in profiles:
         road = read_profile_file(path, units)
         for speed in speeds_m_s:
-            points, results = multibody.sweep_points(
-                road, desc, speed, grid, boundary=boundary, lead_in_m=lead_in_m,
-                footprint_m=footprint)
+            try:
+                points, results = multibody.sweep_points(
+                    road, desc, speed, grid, boundary=boundary, lead_in_m=lead_in_m,
+                    footprint_m=footprint)
+            except VehicleError as exc:  # a combination of valid values that is not
+                raise OptionError(_bad_point(desc, grid, exc)) from None
             for point, res in zip(points, results, strict=True):
                 wheels = list(res.labels)
                 rows.append({"profile": res.source, "speed_kmh": speed * 3.6, **point,
@@ -131,6 +135,25 @@ def run(
         worst = max(range(len(wheels)), key=lambda i: row["dlc"][i])
         cells = [f"{row['speed_kmh']:>14.4g}", *(f"{row[k]:>14.6g}" for k in grid)]
         click.echo("  ".join([*cells, f"{row['dlc'][worst]:>7.4f}", wheels[worst]]))
+
+
+def _bad_point(desc: Any, grid: dict[str, list[float]], exc: Exception) -> str:
+    """The message for the first grid point that is no valid vehicle (each value alone is)."""
+    import itertools
+
+    from pitchroll.assembly import assemble
+    from pitchroll.errors import VehicleError
+
+    names = list(grid)
+    for combo in itertools.product(*(grid[k] for k in names)):
+        point = dict(zip(names, combo, strict=True))
+        try:
+            assemble(desc.with_values(point))
+        except VehicleError as bad:
+            where = ", ".join(f"{k}={v:g}" for k, v in point.items())
+            return f"--set: the point {where} is not a valid vehicle: " + \
+                str(bad).removeprefix("vehicle: ")
+    return f"--set: {str(exc).removeprefix('vehicle: ')}"
 
 
 def _write(rows: list[dict[str, Any]], wheels: list[str], fields: list[str], out_path: str,

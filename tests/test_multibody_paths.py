@@ -133,7 +133,7 @@ def band_limited(tracks: int, seed: int) -> Any:
 
 
 @pytest.mark.parametrize("boundary", ["periodic", "closed", "lead-in"])
-@pytest.mark.parametrize("name", ["vbi2d-2a3-3d", "rigid-3axle-tandem", "vbi2d-2a3-g"])
+@pytest.mark.parametrize("name", preset_names())
 def test_time_domain_body_outputs_equal_the_spectral_ones(name: str, boundary: str) -> None:
     desc = load_whole_vehicle(name)
     prof = band_limited(desc.wheel_paths, seed=10)
@@ -164,6 +164,8 @@ def test_time_domain_body_outputs_equal_the_spectral_ones(name: str, boundary: s
     assert point_t["acceleration_rms_m_s2"] == pytest.approx(point_s["acceleration_rms_m_s2"],
                                                              rel=rtol)
     assert close(time.dlc, spec.dlc, rtol)
+    # the rate takes z' from the spline's derivative: cubic, 1e-4 here (test_multibody)
+    assert close(time.rate_std_N_per_s, spec.rate_std_N_per_s, 1e-3)
 
 
 def test_time_domain_body_outputs_can_be_left_out() -> None:

@@ -222,3 +222,19 @@ def test_sampled_spline_inputs_equal_cubic_spline_inputs(boundary: str) -> None:
     assert got.force_N is not None and got.rate_N_per_s is not None
     assert np.abs(got.force_N - force[:, start:]).max() < 1e-9 * got.force_std_N.max()
     assert np.abs(got.rate_N_per_s - rate[:, start:]).max() < 1e-9 * got.rate_std_N_per_s.max()
+
+
+def test_sweep_points_with_their_own_wheel_inputs() -> None:
+    # an axle's position and footprint differ between the points: each its own inputs
+    desc = load_whole_vehicle("vbi2d-2a3-3d")
+    vehicles = [assemble(desc.with_values({"axle.2.x": x, "axle.2.tire_footprint": foot}))
+                for x, foot in ((3.0, 0.25), (3.4, 0.3), (2.7, 0.0))]
+    prof = road(n=2048, seed=13)
+    many = multibody.analyze_many(prof, vehicles, SPEED)
+    assert many[1].contact_offset_m[2] == 3.4 and many[1].footprint_m[2] == 0.3
+    for v, res in zip(vehicles, many, strict=True):
+        ref = direct(prof, v, "closed")
+        assert close(res.force_std_N, ref["force"], 1e-10)
+        assert close(res.rate_std_N_per_s, ref["rate"], 1e-10)
+        assert close(np.array(res.extras["suspension_stroke_rms_m"], dtype=float),
+                     ref["stroke"], 1e-9)

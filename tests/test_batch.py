@@ -646,7 +646,7 @@ def test_workers_gone_then_scheduler_lost(
         assert err.strip().splitlines() == [
             "pitchroll: error: the batch stopped: the cluster has had no workers for 2 s "
             "(all gone); finished files are kept, start workers and rerun the same command "
-            "to resume"]
+            "to resume"], err
         done = len(pd.read_csv(out / "results.csv")["profile"].unique())
         assert 6 <= done < 200
 
@@ -662,7 +662,7 @@ def test_workers_gone_then_scheduler_lost(
         assert proc.returncode == 2, err
         assert err.strip().splitlines() == [
             "pitchroll: error: the batch stopped: lost the connection to the scheduler; "
-            "finished files are kept, rerun the same command to resume"]
+            "finished files are kept, rerun the same command to resume"], err
     finally:
         for p in procs:
             _kill_tree(p)
@@ -870,3 +870,26 @@ def test_a_callers_cluster_may_wait_for_its_workers(tmp_path: Path, profiles: Pa
             later.cancel()
             later.join()
     assert summary.where == "client" and summary.n_results == 4
+
+
+def test_a_closed_connection_met_before_the_client_notices_is_a_lost_scheduler() -> None:
+    """A gather can meet the scheduler's closed connection (CommClosedError, an OSError)
+    while the client still says "running"; the watchdog then waits, up to the timeout, for
+    the client to say it lost the scheduler, rather than calling it a failed task."""
+    import threading
+
+    client = type("FakeClient", (), {"status": "running"})()
+    watchdog = batch._Watchdog(client, timeout_s=5.0)  # type: ignore[arg-type]
+    timer = threading.Timer(0.2, setattr, (client, "status", "connecting"))
+    timer.start()
+    start = time.monotonic()
+    try:
+        assert not watchdog.lost()
+        assert watchdog.becomes_lost()
+        assert 0.15 < time.monotonic() - start < 5.0
+    finally:
+        timer.cancel()
+    steady = type("FakeClient", (), {"status": "running"})()
+    start = time.monotonic()
+    assert not batch._Watchdog(steady, timeout_s=0.3).becomes_lost()  # type: ignore[arg-type]
+    assert time.monotonic() - start >= 0.3

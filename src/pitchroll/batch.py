@@ -961,6 +961,19 @@ def probe_scheduler(address: str, timeout_s: float) -> dict[str, Any]:
 def _quiet_distributed() -> Iterator[None]:
     """Silence distributed's loggers in this process: its reconnection errors, and the
     workers' tracebacks after Ctrl-C, are replaced by pitchroll's one line."""
+    loggers, levels = _silence_loggers()
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, levels, strict=True):
+            lg.setLevel(level)
+
+
+_EXIT_SILENCE: list[Any] = []
+
+
+def _silence_loggers() -> tuple[list[Any], list[int]]:
+    """Silence distributed's, tornado's and asyncio's loggers; return them and their levels."""
     import logging
 
     import distributed  # noqa: F401 - its import sets these loggers' levels: first
@@ -972,11 +985,21 @@ def _quiet_distributed() -> Iterator[None]:
     levels = [lg.level for lg in loggers]
     for lg in loggers:
         lg.setLevel(logging.CRITICAL + 1)
-    try:
+    return loggers, levels
+
+
+@contextlib.contextmanager
+def quiet_command() -> Iterator[None]:
+    """For ``pitchroll batch``: distributed's loggers silent for the whole command and at the
+    interpreter's exit. A client closed under load can leave tasks that are collected, and
+    logged (asyncio's "Task exception was never retrieved"), only after the client's own
+    silence has ended: after, or beside, pitchroll's one line."""
+    import atexit
+
+    if not _EXIT_SILENCE:  # once per process; runs before distributed's own exit handlers
+        _EXIT_SILENCE.append(atexit.register(_silence_loggers))
+    with _quiet_distributed():
         yield
-    finally:
-        for lg, level in zip(loggers, levels, strict=True):
-            lg.setLevel(level)
 
 
 def _ignore_sigint() -> None:  # pragma: no cover - runs in the worker processes
@@ -1305,6 +1328,17 @@ class _Watchdog:
         else:
             self._empty = None
 
+    def becomes_lost(self) -> bool:
+        """Whether the client reports its scheduler lost within `timeout_s`: a gather can
+        meet the closed connection (``CommClosedError``, an OSError) before the client has
+        noticed it and changed its status."""
+        deadline = time.monotonic() + self.timeout_s
+        while not self.lost():
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.05)
+        return True
+
     def lost_error(self) -> BatchError:
         return BatchError(
             "the batch stopped: lost the connection to the scheduler; finished files are "
@@ -1339,7 +1373,7 @@ def _run(
         return future
 
     def failed(exc: Exception) -> BatchError:
-        if watchdog.lost():
+        if watchdog.lost() or (isinstance(exc, OSError) and watchdog.becomes_lost()):
             return watchdog.lost_error()
         return BatchError(f"the batch stopped: a task failed ({error_text(exc)}); "
                           "finished files are kept, rerun to resume")

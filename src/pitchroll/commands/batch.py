@@ -126,14 +126,15 @@ def command(
         done = summary.n_done
 
     try:
-        summary = batch.run_batch(
-            inputs, params, outdir, workers=workers, scheduler=scheduler,
-            files_per_task=files_per_task or batch.DEFAULT_FILES_PER_TASK,
-            retry_errors=retry_errors,
-            progress=show_progress(quiet),
-            on_task_done=count,
-            connect_timeout_s=timeout,
-        )
+        with batch.quiet_command():  # one line of pitchroll's, no teardown chatter
+            summary = batch.run_batch(
+                inputs, params, outdir, workers=workers, scheduler=scheduler,
+                files_per_task=files_per_task or batch.DEFAULT_FILES_PER_TASK,
+                retry_errors=retry_errors,
+                progress=show_progress(quiet),
+                on_task_done=count,
+                connect_timeout_s=timeout,
+            )
     except KeyboardInterrupt:
         click.echo(
             f"pitchroll: interrupted after {done} files; rerun the same command to resume",

@@ -367,3 +367,43 @@ def test_text_reader_where_ctypes_cannot_open_the_process(tmp_path: object,
     monkeypatch.setattr(ctypes, "CDLL", windows_cdll)
     profile = read_profile(path)
     np.testing.assert_allclose(profile.elevation_m, written.elevation_m, atol=1e-9)
+
+
+def test_threads_analysing_one_profile_see_only_their_own_buffers() -> None:
+    """Fleet cases run analyze in threads on one profile: each analysis has its own
+    workspace, so the answers are those of the same analyses one after another."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    rng = np.random.default_rng(9)
+    n = 40001
+    z = 0.02 * np.cumsum(rng.standard_normal((2, n)), axis=1) / math.sqrt(n)
+    profile = RoadProfile(elevation_m=z, dx_m=0.05)
+    jobs = [(b, m, s) for b in BOUNDARIES for m in MODELS for s in (12.0, 27.0)]
+
+    def one(job: tuple[str, str, float]) -> np.ndarray:
+        b, m, s = job
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PitchrollWarning)
+            r = spectral.analyze(profile, preset("seed-truck-axle"), m, s, boundary=b,
+                                 spacing_m=4.0 if m == "bicycle" else None, histories=False)
+        assert r.lift_off_fraction is not None
+        return np.concatenate([r.force_std_N, r.rate_std_N_per_s, r.lift_off_fraction])
+
+    serial = [one(j) for j in jobs]
+    with ThreadPoolExecutor(4) as pool:
+        threaded = list(pool.map(one, jobs * 2))
+    for a, b in zip(serial * 2, threaded, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_loop_lengths_are_the_largest_even_smooth_and_as_close_as_documented() -> None:
+    """The loop length against a search, and its shortfall against docs/method.md: at
+    most 2.6 % of n above 10^3 samples, 1.6 % above 10^4, 0.9 % above 10^5 (the worst
+    cases of each decade are among the lengths tried)."""
+    cases = [*range(16, 3000), *range(3000, 200_000, 97), 1847, 23039, 195997]
+    for m in cases:
+        loop = bnd._smooth_length_below(m)
+        assert loop == _loop_length(m), m
+        bound = 0.026 if m < 10**4 else 0.016 if m < 10**5 else 0.009
+        if m >= 1000:
+            assert m - loop <= bound * m, (m, loop)

@@ -418,9 +418,10 @@ def _fast_length(n: int) -> int:
 
 def _smooth_length_below(n: int) -> int:
     """The largest even 11-smooth length <= n: pocketfft's own radices (2, 3, 4, 5, 7, 11),
-    so a fast transform size; dense enough to lie within about 1.3 % of n (0.5 % above
-    10^5 samples). Even, so that the loop's spectrum fits in place of the loop
-    (:mod:`pitchroll.realfft`); without that rule one loop in five would be odd."""
+    so a fast transform size; dense enough to lie within 2.6 % of n above 10^3 (1.6 %
+    above 10^4, 0.9 % above 10^5; 6.5 % at 107). Even, so that the loop's spectrum fits
+    in place of the loop (:mod:`pitchroll.realfft`); without that rule one loop in five
+    would be odd."""
     return 2 * _smooth_below(n // 2)
 
 

@@ -350,3 +350,60 @@ def test_with_values_gives_a_vehicle_or_one_line(key: str, value: Any) -> None:
         _accepted_is_physical(changed)
     except VehicleError as exc:
         _one_line_naming(exc, "vehicle")
+
+
+# ---------------------------------------------------------------- random structures
+_MASS = st.floats(300.0, 30000.0)
+_INERTIA = st.floats(100.0, 1e5)
+_STIFF = st.floats(1e5, 5e6)
+_DAMP = st.floats(1e2, 2e4)
+
+
+@st.composite
+def _structures(draw: Any) -> dict[str, Any]:
+    """Random bodies (some hitched), groups and axles of plausible size and any layout."""
+    paths = draw(st.sampled_from([1, 2]))
+    n_bodies, n_groups = draw(st.integers(1, 3)), draw(st.integers(0, 2))
+    bodies: list[dict[str, Any]] = []
+    for i in range(n_bodies):
+        body: dict[str, Any] = {"name": f"b{i}", "mass": draw(_MASS),
+                                "x": draw(st.floats(0.0, 15.0)), "pitch_inertia": draw(_INERTIA)}
+        if paths == 2:
+            body["roll_inertia"] = draw(_INERTIA)
+        if i > 0 and draw(st.booleans()):
+            body["hitch"] = {"body": f"b{draw(st.integers(0, i - 1))}",
+                             "x": draw(st.floats(0.0, 15.0))}
+        bodies.append(body)
+    groups = [{"name": f"g{j}", "body": f"b{draw(st.integers(0, n_bodies - 1))}",
+               "x": draw(st.floats(0.0, 15.0)), "mass": draw(st.floats(0.0, 3000.0)),
+               "pitch_inertia": draw(st.floats(0.0, 1000.0)),
+               "suspension_stiffness": draw(_STIFF), "suspension_damping": draw(_DAMP)}
+              for j in range(n_groups)]
+    parents = [b["name"] for b in bodies] + [g["name"] for g in groups]
+    x = 0.0
+    axles = []
+    for k in range(draw(st.integers(1, 8))):
+        x += 0.0 if k == 0 else draw(st.floats(0.3, 3.0))
+        parent = draw(st.sampled_from(parents))
+        axle: dict[str, Any] = {"body": parent, "x": x, "tire_stiffness": draw(_STIFF),
+                                "tire_damping": draw(_DAMP)}
+        if not parent.startswith("g") or draw(st.booleans()):
+            axle.update(unsprung_mass=draw(st.floats(100.0, 1500.0)),
+                        suspension_stiffness=draw(_STIFF), suspension_damping=draw(_DAMP))
+        axles.append(axle)
+    doc: dict[str, Any] = {"name": "random", "wheel_paths": paths, "body": bodies,
+                           "axle": axles, "group": groups}
+    if paths == 2:
+        doc["track_width"] = draw(st.floats(0.1, 3.0))
+    return doc
+
+
+@HOSTILE
+@given(doc=_structures())
+def test_random_structures_are_in_equilibrium_or_one_line(doc: dict[str, Any]) -> None:
+    """Any layout of bodies, hitches, groups and axles: a vehicle in vertical equilibrium with
+    every wheel pressing on the road, or one line (a singular or tipping layout)."""
+    try:
+        _accepted_is_physical(parse(doc, "random.toml"))
+    except VehicleError as exc:
+        _one_line_naming(exc, "random.toml")

@@ -1105,10 +1105,8 @@ def simulate(
     n_ext = 0
     if not periodic and np.any(feet > 0):
         # the footprint on the road the spectral solver drives: the track, its return to zero
-        # and the flat pad, as one period of the same length
-        from scipy.fft import next_fast_len
-
-        n_ext = next_fast_len(n + max(pad_samples([v], speed_m_s, dx), 8), real=True)
+        # and the flat pad, as one period of the same length (the spectral solver's)
+        n_ext = bnd.transform_length(n, pad_samples([v], speed_m_s, dx))
     for w in range(v.n_wheels):
         track = st.tracks[v.wheel_track[w] - 1]
         before = np.zeros(n_before)

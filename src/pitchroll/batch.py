@@ -1098,7 +1098,10 @@ def _open_client(
             # dashboard; a free port avoids a warning when 8787 is taken
             scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
             local_directory=tmp,
-            silence_logs=logging.ERROR,
+            # the workers share this terminal: after Ctrl-C on a loaded machine they still
+            # logged heartbeat errors (ERROR) beside pitchroll's one line; what they fail at
+            # reaches the client as an exception (KilledWorker, a failed task) anyway
+            silence_logs=logging.CRITICAL,
         )
         try:
             client = Client(cluster, set_as_default=False)

@@ -14,6 +14,10 @@ from typing import Any
 
 import click
 
+#: click's "no arguments: here is the help" error (click >= 8.2); a class no error is of before.
+_NO_ARGS_IS_HELP: type[click.UsageError] = getattr(
+    click.exceptions, "NoArgsIsHelpError", type("_Never", (click.UsageError,), {}))
+
 
 class _Group(click.Group):
     """A click group whose usage errors (unknown option, bad choice, missing argument) are one
@@ -28,6 +32,9 @@ class _Group(click.Group):
             return run(args, prog_name, complete_var, standalone_mode=False, **extra)
         try:
             code = run(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except _NO_ARGS_IS_HELP as exc:  # `pitchroll`, `pitchroll vehicle`: the help, as click
+            exc.show()  # prints it (on stderr, exit status 2), not squeezed into one line
+            sys.exit(exc.exit_code)
         except click.UsageError as exc:
             where = f" (see '{exc.ctx.command_path} --help')" if exc.ctx is not None else ""
             click.echo(f"pitchroll: error: {' '.join(exc.format_message().split())}{where}",

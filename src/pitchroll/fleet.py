@@ -110,6 +110,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError, field_validator, mo
 from pitchroll.damage import DEFAULT_EXPONENT, DEFAULT_PAYLOAD_FRACTION, STANDARD_AXLE_N
 from pitchroll.errors import OptionError, PitchrollError, VehicleError
 from pitchroll.filecheck import read_toml
+from pitchroll.limits import MAX_SPEED_KMH, MIN_SPEED_KMH, spacing_problem, speed_problem
 from pitchroll.names import QUANTITIES
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
@@ -133,6 +134,16 @@ DEFAULT_SPEED_POINTS = 3
 DEFAULT_TRACKS: dict[str, tuple[int, ...]] = {"axle": (1, 2), "bicycle": (1, 1), "quarter": (1,)}
 
 ModelName = Literal["axle", "bicycle", "quarter", "vehicle"]
+
+#: Most passages per day one fleet entry may count [-]: a motorway lane carries some 10^4
+#: heavy vehicles a day; 10^9 is far above any road and keeps the aggregate (F2) finite.
+MAX_COUNT_PER_DAY = 1e9
+#: Shares of the fleet (``share``) must sum to 1 within this [-].
+SHARE_SUM_TOLERANCE = 1e-6
+#: Smallest and largest ``reference_wheel_load`` P_ref [N]: from the per-unit IRI golden car's
+#: wheel (about 10 N) down to 1 N, up to 250 times the standard wheel; far outside,
+#: (P / P_ref)^n leaves floating point.
+REFERENCE_WHEEL_LOAD_RANGE_N = (1.0, 1e7)
 
 
 # =============================================================================== fleet file
@@ -173,11 +184,27 @@ class _Entry(BaseModel):
             raise ValueError("must name a preset or a vehicle file")
         return value
 
-    @field_validator("spacing", "count", "speed_mean_kmh")
+    @field_validator("count")
     @classmethod
-    def _positive(cls, value: float | None) -> float | None:
-        if value is not None and not (math.isfinite(value) and value > 0):
-            raise ValueError("must be a number > 0")
+    def _count(cls, value: float | None) -> float | None:
+        if value is not None and not (math.isfinite(value) and 0 < value <= MAX_COUNT_PER_DAY):
+            raise ValueError(f"must be a number of passages per day in (0, {MAX_COUNT_PER_DAY:g}]")
+        return value
+
+    @field_validator("spacing")
+    @classmethod
+    def _spacing(cls, value: float | None) -> float | None:
+        problem = None if value is None else spacing_problem(value)  # as the CLI's --spacing
+        if problem:
+            raise ValueError(problem)
+        return value
+
+    @field_validator("speed_mean_kmh")
+    @classmethod
+    def _mean_speed(cls, value: float | None) -> float | None:
+        problem = None if value is None else speed_problem(value)  # as the CLI's --speed
+        if problem:
+            raise ValueError(problem)
         return value
 
     @field_validator("share")
@@ -204,10 +231,9 @@ class _Entry(BaseModel):
     @field_validator("speed_kmh")
     @classmethod
     def _speeds(cls, value: tuple[float, ...] | None) -> tuple[float, ...] | None:
-        if value is not None and (
-            not value or any(not (math.isfinite(v) and 0 < v <= 300) for v in value)
-        ):
-            raise ValueError("must be one or more speeds in (0, 300] km/h")
+        if value is not None and (not value or any(speed_problem(v) for v in value)):
+            raise ValueError(  # the CLI's --speed range (limits.speed_problem)
+                f"must be one or more speeds in [{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h")
         return value
 
     @field_validator("payload_weights", "speed_weights")
@@ -261,13 +287,19 @@ class _Entry(BaseModel):
         if self.speed_std_kmh is not None and self.speed_mean_kmh is None:
             raise ValueError("speed_std_kmh: goes with speed_mean_kmh")
         if self.speed_mean_kmh is not None:
-            low = self.speed_mean_kmh - _hermite(self.speed_points)[0].max() * (
-                self.speed_std_kmh or 0.0)
-            if low <= 0:
+            reach = _hermite(self.speed_points)[0].max() * (self.speed_std_kmh or 0.0)
+            low, high = self.speed_mean_kmh - reach, self.speed_mean_kmh + reach
+            if speed_problem(low) or speed_problem(high):
                 raise ValueError(
-                    f"speed_std_kmh: its lowest sample point {low:.3g} km/h is not > 0; "
-                    "use a smaller standard deviation or fewer speed_points"
+                    f"speed_std_kmh: its sample points {low:.3g}-{high:.3g} km/h must lie in "
+                    f"[{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h; use a smaller standard "
+                    "deviation or fewer speed_points"
                 )
+        if self.payload_fraction == 0 and any(p != 1 for p in self.payload):
+            raise ValueError(
+                f"payload_fraction: 0 (no payload) makes the payload factors "
+                f"{list(self.payload)} do nothing; give payload_fraction > 0 or payload = 1"
+            )
         return self
 
 
@@ -286,8 +318,9 @@ class _FleetTable(BaseModel):
     @field_validator("reference_wheel_load")
     @classmethod
     def _ref(cls, value: float) -> float:
-        if not (math.isfinite(value) and value > 0):
-            raise ValueError("must be a wheel load > 0 N")
+        low, high = REFERENCE_WHEEL_LOAD_RANGE_N
+        if not (math.isfinite(value) and low <= value <= high):
+            raise ValueError(f"must be a wheel load in [{low:g}, {high:g}] N")
         return value
 
     @model_validator(mode="after")
@@ -297,6 +330,13 @@ class _FleetTable(BaseModel):
         kinds = {e.count is None for e in self.vehicle}
         if len(kinds) > 1:
             raise ValueError("vehicle: use count in every entry or share in every entry")
+        if kinds == {True}:  # shares of one fleet: they add up to the whole fleet
+            total = math.fsum(float(e.share or 0.0) for e in self.vehicle)
+            if abs(total - 1.0) > SHARE_SUM_TOLERANCE:
+                raise ValueError(
+                    f"vehicle: the entries' shares of the fleet sum to {total:.10g}, not 1 (within "
+                    f"{SHARE_SUM_TOLERANCE:g}); give shares that add up to 1, or counts"
+                )
         return self
 
 
@@ -1615,6 +1655,41 @@ def write_csv(table: Any, path: str | Path) -> None:
 OUTPUT_FILES = ("map.csv", "map.nc", "hotspots.csv", "map.png", "summary.json")
 
 
+def check_finite(fmap: FleetMap, info: dict[str, Any]) -> None:
+    """Refuse a map or summary holding NaN or infinity (one line), before anything is written.
+
+    Parameters
+    ----------
+    fmap : FleetMap
+        The map: its loads, aggregate (F2) and amplification (F3) must be finite.
+    info : dict
+        Its :func:`summary`, which must be valid JSON (no NaN or Infinity tokens).
+
+    Raises
+    ------
+    PitchrollError
+        Naming the profile and the first quantity that is not finite.
+    """
+    import json
+
+    for name in ("mean_load_N", "p95_load_N", "aggregate", "static_aggregate",
+                 "amplification"):
+        values = np.asarray(getattr(fmap, name))
+        if values.size and not np.isfinite(values).all():
+            raise PitchrollError(
+                f"{fmap.source}: the fleet map's {name} is not finite (NaN or infinity; "
+                f"exponent {fmap.exponent:g}, reference wheel load "
+                f"{fmap.reference_wheel_load_N:g} N); nothing was written"
+            )
+    try:
+        json.dumps(info, allow_nan=False)
+    except ValueError:
+        raise PitchrollError(
+            f"{fmap.source}: the fleet summary holds a value that is not a finite number; "
+            "nothing was written"
+        ) from None
+
+
 def write_outputs(fmap: FleetMap, info: dict[str, Any], folder: str | Path,
                   profile: RoadProfile | None = None) -> dict[str, str]:
     """Write the map (``map.csv``, ``map.nc``), ``hotspots.csv``, the figure ``map.png`` and
@@ -1634,6 +1709,7 @@ def write_outputs(fmap: FleetMap, info: dict[str, Any], folder: str | Path,
 
     from pitchroll.export import atomic_path
 
+    check_finite(fmap, info)  # all or nothing: no map.csv before a summary that cannot be written
     out = Path(folder)
     if out.exists() and not out.is_dir():
         raise OptionError(f"--out {out}: exists and is not a folder")

@@ -71,3 +71,45 @@ MAX_VEHICLE_LENGTH_M = 100.0
 #: Smallest distance between consecutive axles of a whole vehicle [m]: closer, two wheels of
 #: road-vehicle size (0.3 m and more across) would overlap.
 MIN_AXLE_SPACING_M = 0.3
+
+
+#: Slowest and fastest vehicle speeds accepted, on the command line and in fleet files [km/h]:
+#: from a walking pace (below it a heavy vehicle's dynamic load is quasi-static and the
+#: time-domain step dx / v grows without bound) to well above any road's limit.
+MIN_SPEED_KMH = 0.5
+MAX_SPEED_KMH = 300.0
+#: Shortest contact spacing l of the bicycle (pitch) model [m], on the command line and in
+#: fleet files: the whole vehicle's closest axles (:data:`MIN_AXLE_SPACING_M`); closer, the two
+#: contacts' wheels would overlap. The longest is set by the profile (below half its length,
+#: checked where the profile is known).
+MIN_SPACING_M = MIN_AXLE_SPACING_M
+
+
+def speed_problem(speed_kmh: float) -> str | None:
+    """None for a speed in [:data:`MIN_SPEED_KMH`, :data:`MAX_SPEED_KMH`] km/h, else what is
+    allowed (``"must be a speed in [0.5, 300] km/h"``), for the caller to prefix with the option
+    or field and to follow with the value given.
+
+    Parameters
+    ----------
+    speed_kmh : float
+        The speed [km/h].
+    """
+    if isinstance(speed_kmh, (int, float)) and MIN_SPEED_KMH <= speed_kmh <= MAX_SPEED_KMH:
+        return None
+    return f"must be a speed in [{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h"
+
+
+def spacing_problem(spacing_m: float) -> str | None:
+    """None for a finite bicycle-model spacing of at least :data:`MIN_SPACING_M`, else what is
+    allowed, as :func:`speed_problem`.
+
+    Parameters
+    ----------
+    spacing_m : float
+        The contact spacing l [m].
+    """
+    if isinstance(spacing_m, (int, float)) and MIN_SPACING_M <= spacing_m < math.inf:
+        return None
+    return (f"must be a contact spacing of at least {MIN_SPACING_M:g} m (closer, the two "
+            "wheels would overlap)")

@@ -13,6 +13,7 @@ from typing import Any, TypeVar
 
 import click
 
+from pitchroll import limits
 from pitchroll.conditioning import DEFAULT_SPIKES
 from pitchroll.errors import OptionError, PitchrollError
 from pitchroll.numbers import NUMBER, parse_number
@@ -87,11 +88,10 @@ def handle_errors(func: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
-#: Slowest and fastest speeds accepted [km/h]: from a walking pace (below it a heavy vehicle's
-#: dynamic load is quasi-static and the time-domain step dx / v grows without bound) to well
-#: above any road's limit.
-MIN_SPEED_KMH = 0.5
-MAX_SPEED_KMH = 300.0
+#: Slowest and fastest speeds accepted [km/h] (:data:`pitchroll.limits.MIN_SPEED_KMH`, shared
+#: with fleet files).
+MIN_SPEED_KMH = limits.MIN_SPEED_KMH
+MAX_SPEED_KMH = limits.MAX_SPEED_KMH
 
 
 def speed_m_s(speed_kmh: str | float, option: str = "--speed") -> float:
@@ -100,11 +100,9 @@ def speed_m_s(speed_kmh: str | float, option: str = "--speed") -> float:
     from pitchroll.numbers import parse_number
 
     value = parse_number(speed_kmh, option)
-    if not MIN_SPEED_KMH <= value <= MAX_SPEED_KMH:
-        raise OptionError(
-            f"{option} must be a speed in [{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h, "
-            f"got {speed_kmh!r}"
-        )
+    problem = limits.speed_problem(value)
+    if problem:
+        raise OptionError(f"{option} {problem}, got {speed_kmh!r}")
     return value / 3.6
 
 
@@ -222,8 +220,9 @@ def resolve_spacing(model: str, spacing_m: float | None) -> float | None:
     if model != "bicycle":
         return None
     value = DEFAULT_SPACING_M if spacing_m is None else float(spacing_m)
-    if not (math.isfinite(value) and value > 0):
-        raise OptionError(f"--spacing must be a number of m > 0, got {spacing_m!r}")
+    problem = limits.spacing_problem(value)
+    if problem:
+        raise OptionError(f"--spacing {problem}, got {spacing_m!r}")
     return value
 
 

@@ -99,7 +99,9 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
         run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint,
                            workers=workers)
         fmap = fl.fleet_map(run, exponent)
-        results.append((road, fmap, fl.summary(fmap, run)))
+        info = fl.summary(fmap, run)
+        fl.check_finite(fmap, info)  # every road's map finite before any file is written
+        results.append((road, fmap, info))
         del run
     if len(folders) > 1:
         out.mkdir(exist_ok=True)

@@ -15,6 +15,7 @@ from pitchroll.commands._common import (
     quiet_option,
     read_profile_file,
     refuse_inapplicable,
+    resolve_spacing,
     show_progress,
     solver_option,
     speed_m_s,
@@ -26,8 +27,9 @@ from pitchroll.numbers import NUMBER
 @click.command("sweep")
 @click.argument("profiles", nargs=-1, required=True, type=click.Path())
 @vehicle_file_option
-@click.option("--model", type=VEHICLE_MODEL_CHOICE, required=True,
-              help="axle, bicycle, quarter, or vehicle (a whole vehicle: --set axle.3.FIELD=...).")
+@click.option("--model", type=VEHICLE_MODEL_CHOICE, default=None,
+              help="axle, bicycle, quarter, or vehicle (a whole vehicle: --set axle.3.FIELD=...); "
+              "a whole-vehicle file or preset needs no --model, as in analyze.")
 @click.option("--speed", "speed_kmh", default=None, help="Speed [km/h] (or --speeds).")
 @click.option("--speeds", "speeds_spec", default=None, help="Speeds [km/h]: START:STOP:N or V1,V2.")
 @click.option("--beta", "beta_spec", default=None, help="beta values: START:STOP:N or V1,V2,...")
@@ -56,7 +58,7 @@ from pitchroll.numbers import NUMBER
 def command(
     profiles: tuple[str, ...],
     vehicle_spec: str,
-    model: str,
+    model: str | None,
     speed_kmh: str | None,
     speeds_spec: str | None,
     beta_spec: str | None,
@@ -86,7 +88,9 @@ def command(
         speeds = [speed_m_s(speed_kmh)]
     else:
         raise OptionError("--speed or --speeds is required (km/h)")
-    if model == "vehicle":  # a whole vehicle: any field by --set (docs/vehicles.md)
+    from pitchroll.commands.vehicle_analyze import wants_whole_vehicle
+
+    if wants_whole_vehicle(model, vehicle_spec):  # any field by --set (docs/vehicles.md)
         for option, value in (("--beta", beta_spec), ("--alpha", alpha_spec),
                               ("--spacing", spacing_spec), ("--plot", plot_path)):
             if value is not None:
@@ -97,6 +101,9 @@ def command(
         vehicle_sweep.run(profiles, vehicle_spec, speeds, extra, boundary=boundary,
                           lead_in_m=lead_in_m, as_json=as_json, out_path=out_path, units=units)
         return
+    if model is None:
+        raise OptionError("--model is required for a two-contact vehicle: axle (roll), "
+                          "bicycle (pitch) or quarter; vehicle for a whole vehicle")
     refuse_inapplicable(model, beta=beta_spec, spacing=spacing_spec)
     grid: dict[str, list[float]] = {}
     if beta_spec is not None:
@@ -106,6 +113,8 @@ def command(
     if model == "bicycle":
         grid["spacing_m"] = ([DEFAULT_SPACING_M] if spacing_spec is None
                              else range_values(spacing_spec, "--spacing"))
+        for spacing in grid["spacing_m"]:  # the one check of analyze's --spacing
+            resolve_spacing(model, spacing)
     for item in extra:
         if "=" not in item:
             raise OptionError(f"--set {item!r}: expected FIELD=VALUES, e.g. sprung_mass=5e3:8e3:4")

@@ -182,11 +182,14 @@ _GH_NODES = 96
 MAX_EXPONENT = 20.0
 
 
-def _check_exponent(exponent: float) -> float:
+def check_exponent(exponent: float, name: str = "damage exponent") -> float:
+    """The damage exponent n as a float, or an OptionError naming `name` (an option such
+    as ``--exponent``): one rule, (0, :data:`MAX_EXPONENT`], for every command and module
+    that raises loads to a power (damage, fleets, batches)."""
     n = float(exponent)
     if not (math.isfinite(n) and 0 < n <= MAX_EXPONENT):
         raise OptionError(
-            f"damage exponent must be a number in (0, {MAX_EXPONENT:g}] (pavement damage laws "
+            f"{name} must be a number in (0, {MAX_EXPONENT:g}] (pavement damage laws "
             f"use 2-12), got {exponent!r}"
         )
     return n
@@ -217,7 +220,7 @@ def damage_factor(
         E[max(0, 1 + F / P_s)^n] [-]; 1 for a constant load. Negative total loads
         (wheel lift-off) count as zero load.
     """
-    n = _check_exponent(exponent)
+    n = check_exponent(exponent)
     ratio = _load_ratio(force_N, static_load_N)
     return np.asarray(np.mean(np.maximum(ratio, 0.0) ** n, axis=-1), dtype=float)
 
@@ -265,7 +268,7 @@ def gaussian_damage_factor(
     ndarray, shape of `dlc`
         E[(1 + s X)^n], X ~ N(0, 1) [-].
     """
-    n = _check_exponent(exponent)
+    n = check_exponent(exponent)
     s = np.asarray(dlc, dtype=float)
     if np.any(~np.isfinite(s)) or np.any(s < 0):
         raise OptionError(f"DLC must be finite and >= 0, got {np.ravel(s).tolist()}")
@@ -357,7 +360,7 @@ def damage_factors(result: Result, exponent: float = DEFAULT_EXPONENT) -> Damage
         n [-], > 0.
     """
     force, _ = _histories(result)
-    n = _check_exponent(exponent)
+    n = check_exponent(exponent)
     lift = lift_off_fraction(force, result.static_load_N)
     if np.any(lift > 0):
         worst = int(np.argmax(lift))
@@ -455,7 +458,7 @@ def weighted_stress_factor(
     path_names : tuple of str
     """
     force, x = _histories(result)
-    n = _check_exponent(exponent)
+    n = check_exponent(exponent)
     ps = np.asarray(result.static_load_N, dtype=float)
     total = np.maximum(ps[:, np.newaxis] + force, 0.0)
     if result.model == "bicycle" and result.spacing_m is not None:
@@ -570,7 +573,7 @@ def spatial_damage(
         Smallest distance between reported peaks [m].
     """
     force, x = _histories(result)
-    n = _check_exponent(exponent)
+    n = check_exponent(exponent)
     loc, wsf, names = weighted_stress_factor(result, n)
     peaks = [peak_locations(loc, w, n_peaks, min_separation_m) for w in wsf]
     width = min(len(p[0]) for p in peaks)
@@ -1303,7 +1306,7 @@ def scenario(
     """
     from pitchroll.spectral import analyze
 
-    _check_exponent(exponent)
+    check_exponent(exponent)
 
     def run(factor: float) -> DamageAssessment:
         v = loaded_vehicle(vehicle, factor, distribution, payload_fraction)
@@ -1364,7 +1367,7 @@ def vehicle_scenario(
     from pitchroll import multibody
     from pitchroll.assembly import assemble
 
-    _check_exponent(exponent)
+    check_exponent(exponent)
     desc = getattr(vehicle, "description", vehicle)
     body = desc.body[payload_body_index(desc, payload_body)].name
 

@@ -1246,8 +1246,9 @@ def fleet_map(run: FleetRun, exponent: float = DEFAULT_EXPONENT, *,
     merge_m : float
         Hot cells closer than this form one stretch [m].
     """
-    if not (math.isfinite(exponent) and exponent > 0):
-        raise OptionError(f"--exponent must be a number > 0, got {exponent!r}")
+    from pitchroll.damage import check_exponent
+
+    check_exponent(exponent, "--exponent")
     passages = run.passages
     lo, hi = common_range(passages)
     n_x = hi - lo

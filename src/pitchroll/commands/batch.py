@@ -52,7 +52,8 @@ from pitchroll.numbers import NUMBER
     "and the worst stretches of all sections ranked (worst_stretches.csv); docs/fleets.md.",
 )
 @click.option("--exponent", type=NUMBER, default=None,
-              help="With --fleet: damage exponent n of the aggregate force [-] [default: 4].")
+              help="With --fleet: damage exponent n of the aggregate force [-], in (0, 20] "
+                   "[default: 4].")
 @solver_option("spectral", "nonlinear")
 @quiet_option
 @profile_options

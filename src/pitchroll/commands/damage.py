@@ -114,12 +114,9 @@ def command(
         speed = speed_m_s(speed_kmh)
     except click.BadParameter as exc:
         raise OptionError(f"option --speed {exc.message}") from None
-    _positive(exponent, "--exponent", "a number")
-    from pitchroll.damage import MAX_EXPONENT
+    from pitchroll.damage import check_exponent
 
-    if exponent > MAX_EXPONENT:
-        raise OptionError(f"--exponent must be a number in (0, {MAX_EXPONENT:g}] (pavement "
-                          f"damage laws use 2-12), got {exponent!r}")
+    check_exponent(exponent, "option --exponent")
     _positive(payload_factor, "--payload-factor", "a number")
     if not (math.isfinite(payload_fraction) and 0 <= payload_fraction < 1):
         raise OptionError(f"option --payload-fraction must lie in [0, 1), got {payload_fraction!r}")

@@ -52,7 +52,7 @@ def footprint_from_context() -> float | None:
 @click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False),
               help="Output folder (created; one subfolder per profile when several).")
 @click.option("--exponent", type=NUMBER, default=4.0, show_default=True,
-              help="Damage exponent n of the aggregate force [-], > 0.")
+              help="Damage exponent n of the aggregate force [-], in (0, 20].")
 @fleet_options
 @click.option("--scheduler", default=None, metavar="ADDRESS",
               help="Run the roads as tasks on a running Dask scheduler (tcp://host:port); each "
@@ -72,10 +72,10 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
     spots of all of them and OUT/summary.json listing the roads.
     """
     from pitchroll import fleet as fl
+    from pitchroll.damage import check_exponent
     from pitchroll.errors import OptionError
 
-    if not exponent > 0 or exponent != exponent or exponent == float("inf"):
-        raise OptionError(f"option --exponent must be a number > 0, got {exponent!r}")
+    check_exponent(exponent, "option --exponent")
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise OptionError(f"option --out: {out} exists and is not a folder")

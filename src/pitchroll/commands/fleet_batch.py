@@ -42,13 +42,15 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
     from pitchroll import fleet as fl
     from pitchroll import fleet_batch
     from pitchroll.commands._common import DEFAULT_SPIKES, show_progress
+    from pitchroll.damage import check_exponent
     from pitchroll.warn import emit
 
     refuse_one_vehicle_options(ctx)
+    n = 4.0 if exponent is None else check_exponent(exponent, "option --exponent")
     meta = ctx.meta
     params = fleet_batch.FleetBatchParameters(
         fl.load_fleet(fleet_path),
-        exponent=4.0 if exponent is None else exponent,
+        exponent=n,
         boundary=boundary,
         footprint_m=meta.get("pitchroll.footprint"),
         units=units,

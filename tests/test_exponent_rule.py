@@ -1,5 +1,6 @@
 """One rule for the damage exponent n in every command and module that raises loads to a
-power (damage, fleet, batch --fleet): (0, 20], one line naming --exponent, nothing written."""
+power (damage, fleet, batch --fleet): (0, 20], one line naming --exponent, nothing written;
+and an implausible payload named by its option."""
 
 from __future__ import annotations
 
@@ -58,3 +59,15 @@ def test_the_rule_in_the_library(value: float) -> None:
     run = None  # fleet_map checks the exponent before it looks at the run
     with pytest.raises(OptionError, match="--exponent"):
         fleet.fleet_map(run, value)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("vehicle", [["--model", "quarter"], ["--vehicle", "vbi2d-2a3"]])
+def test_an_implausible_payload_names_the_option(vehicle: list[str], road: str) -> None:
+    """A payload factor that makes an implausible vehicle is the option's fault: the one
+    line names --payload-factor, not only a mass field the user never wrote."""
+    result = CliRunner().invoke(main, ["damage", road, "--speed", "80", *vehicle,
+                                       "--payload-factor", "1000"])
+    assert result.exit_code == 2
+    lines = [ln for ln in result.output.splitlines() if ln.startswith("pitchroll: error")]
+    assert len(lines) == 1 and "--payload-factor 1000" in lines[0]
+    assert "mass" in lines[0]

@@ -135,13 +135,15 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pitchroll.errors import OptionError, PitchrollWarning
+from pitchroll.errors import OptionError, PitchrollWarning, VehicleError
 from pitchroll.profile import RoadProfile
 from pitchroll.result import Result
 from pitchroll.vehicle import Vehicle
@@ -1113,7 +1115,19 @@ def loaded_vehicle(
     label = f"{vehicle.name} x{payload_factor:g} payload" + (
         f", {distribution}" if distribution else ""
     )
-    return vehicle.with_values(sprung_mass=mass, beta=beta, name=label)
+    with _named_payload(payload_factor):
+        return vehicle.with_values(sprung_mass=mass, beta=beta, name=label)
+
+
+@contextmanager
+def _named_payload(payload_factor: float) -> Iterator[None]:
+    """Turn the vehicle's refusal of a loaded mass into an error that names the option
+    that made it (``--payload-factor F: ...``)."""
+    try:
+        yield
+    except VehicleError as exc:
+        raise OptionError(f"option --payload-factor {payload_factor:g}: the loaded vehicle "
+                          f"is not plausible: {exc}") from None
 
 
 def payload_body_index(vehicle: Any, body: str | None = None) -> int:
@@ -1178,7 +1192,8 @@ def loaded_whole_vehicle(
         if getattr(chosen, name) is not None:
             changes[f"body.{k + 1}.{name}"] = getattr(chosen, name) * scale
     changes["name"] = f"{desc.name} x{payload_factor:g} payload"
-    return desc.with_values(changes)
+    with _named_payload(payload_factor):
+        return desc.with_values(changes)
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ from pitchroll import nonlinear as nl
 from pitchroll import tire
 from pitchroll.errors import OptionError, PitchrollWarning
 from pitchroll.io import read_profile
+from pitchroll.profile import RoadProfile
 from pitchroll.spectral import analyze
 from pitchroll.synthetic import synthesize
 from pitchroll.vehicle import preset
@@ -433,3 +434,47 @@ def test_cli_analyze_solver_nonlinear(tmp_path) -> None:  # type: ignore[no-unty
     bad = CliRunner().invoke(main, ["analyze", str(path), "--solver", "nonlinear",
                                     "--model", "axle", "--speed", "80", "--beta", "0"])
     assert bad.exit_code == 2 and "beta > 0" in bad.stderr
+
+
+# ------------------------------------------------------- statistics pooled over loops (O5)
+def test_pooled_warning_is_defined_when_wheels_never_touch() -> None:
+    """A 10 m-rough road throws the 5-axle whole vehicle off it: no loop repeats, and some
+    wheels are in the air for every pooled loop. The warning's spread is taken over the wheels
+    that touch, names the others (checked against their force histories: F = 0 throughout),
+    and neither it nor the JSON holds NaN."""
+    import json
+
+    from pitchroll.assembly import load_whole_vehicle
+
+    rng = np.random.default_rng(1)
+    rng.normal(size=(2, 600))  # the draws of the red team's reproducer, shortened
+    rng.normal(size=(2, 1000))
+    road = RoadProfile(rng.normal(size=(2, 2000)) * 10.0, 0.05, source="huge")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        r = nl.simulate_vehicle(road, load_whole_vehicle("vbi2d-2a3-3d"), 80 / 3.6)
+    texts = [str(w.message) for w in caught]
+    assert all(issubclass(w.category, PitchrollWarning) for w in caught), texts
+    pooled = [t for t in texts if "pooled" in t]
+    assert len(pooled) == 1 and "nan" not in pooled[0].lower(), texts
+    assert r.force_N is not None
+    total = r.force_N + r.static_load_N[:, None]  # F over the last loop
+    airborne = [lab for lab, f in zip(r.contact_labels, total, strict=True)
+                if np.all(np.abs(f) <= 1e-9 * r.static_load_N.max())]
+    assert airborne, "the case must have a wheel in the air for the whole record"
+    named = pooled[0].split("%); ", 1)[1].split(" never touch")[0].split(", ")
+    assert set(named) <= set(airborne) and named
+    assert "differ by up to" in pooled[0]
+    text = json.dumps(r.to_dict(), allow_nan=False)  # raises on NaN or Infinity
+    assert "nan%" not in text
+
+
+def test_pooled_note_when_no_wheel_touches() -> None:
+    sol = nl.Solution(
+        total_force_N=np.zeros((2, 4)), rate_N_per_s=np.zeros((2, 4)),
+        force_std_N=np.zeros(2), rate_std_N_per_s=np.zeros(2), lift_off_fraction=np.ones(2),
+        loop_force_std_N=np.zeros((3, 2)), substeps=1, periods=3, residual=1.0,
+        converged=False)
+    line = nl._pooled_note("r.csv", 20.0, sol, np.array([1e4, 2e4]), ("front", "rear"))
+    assert "no wheel touches the road" in line and "nan" not in line.lower()
+    assert "differ by" not in line  # no relative spread of nothing

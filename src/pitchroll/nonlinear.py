@@ -964,19 +964,14 @@ def _result(
     band_hz = tire.bandwidth_hz(speed_m_s, st.dx_m)
     if bw.is_band_limited(band_hz, hop, st.dx_m, min(foot)):
         notes.append(bw.message(st.source, st.dx_m, speed_m_s, band_hz, hop))
+    if contacts is None:
+        contacts = (CONTACT_LABELS[st.model],
+                    (0.0,) if st.model == "quarter" else (0.0, float(st.spacing_m or 0.0)),
+                    (1,) if st.model == "quarter" else ((1, 2) if st.model == "axle"
+                                                        else (1, 1)))
+    labels, offsets, track_numbers = contacts
     if not sol.converged:
-        loop_dlc = sol.loop_force_std_N / static
-        mean_dlc = loop_dlc.mean(axis=0)
-        spread = float(np.max((loop_dlc.max(axis=0) - loop_dlc.min(axis=0)) / mean_dlc))
-        k = loop_dlc.shape[0]
-        error = float(np.max(loop_dlc.std(axis=0) / np.sqrt(k) / mean_dlc))
-        notes.append(
-            f"{st.source}: at {speed_m_s * 3.6:.4g} km/h the bouncing wheels never settle "
-            f"into a response that repeats with the loop (its end still differs from its "
-            f"start by {sol.residual:.1e} of the static load): DLC and std(dF/dt) are pooled "
-            f"over the last {k} loops, whose DLC differ by up to {spread:.1%} (the pooled "
-            f"value's standard error about {error:.1%}); the histories are of the last loop"
-        )
+        notes.append(_pooled_note(st.source, speed_m_s, sol, static, labels))
     recorded = tuple(_warn(line) for line in notes)
     steps = list(st.steps)
     if st.periodic:
@@ -984,12 +979,6 @@ def _result(
                      f"{sol.residual:.1e} (tolerance {PERIODIC_TOLERANCE:g}), statistics "
                      f"over {sol.loops_in_statistics} loop(s)")
     steps.append(f"nonlinear: RK4, {sol.substeps} step(s) per sample")
-    if contacts is None:
-        contacts = (CONTACT_LABELS[st.model],
-                    (0.0,) if st.model == "quarter" else (0.0, float(st.spacing_m or 0.0)),
-                    (1,) if st.model == "quarter" else ((1, 2) if st.model == "axle"
-                                                        else (1, 1)))
-    labels, offsets, track_numbers = contacts
     return Result(
         solver="nonlinear",
         model=st.model,
@@ -1022,6 +1011,54 @@ def _result(
                               else sol.residual,
                               "periodic_tolerance": PERIODIC_TOLERANCE}},
     )
+
+
+def _pooled_note(source: str, speed_m_s: float, sol: Solution, static_N: FArray,
+                 labels: tuple[str, ...]) -> str:
+    """The warning for statistics pooled over loops that never repeat.
+
+    The spread of the loops' DLC, (max - min) / mean over the loops, and the pooled value's
+    standard error, std / sqrt(k) / mean, are relative to each contact's mean DLC and so are
+    taken over the contacts whose DLC is not 0. A contact whose F - W never varies in any loop
+    (a wheel in the air for the whole record: F = 0) has no relative spread; it is named
+    instead, and the figures are never NaN.
+
+    Parameters
+    ----------
+    source : str
+        The profile's name.
+    speed_m_s : float
+        Speed [m/s].
+    sol : Solution
+        The solver's answer (``loop_force_std_N``: std(F - W) per loop and contact [N]).
+    static_N : ndarray, shape (n_contacts,)
+        Static loads W [N].
+    labels : tuple of str
+        The contacts' names.
+    """
+    loop_dlc = sol.loop_force_std_N / static_N
+    mean_dlc = loop_dlc.mean(axis=0)
+    k = loop_dlc.shape[0]
+    varies = mean_dlc > 0
+    head = (f"{source}: at {speed_m_s * 3.6:.4g} km/h the bouncing wheels never settle into a "
+            f"response that repeats with the loop (its end still differs from its start by "
+            f"{sol.residual:.1e} of the static load): DLC and std(dF/dt) are pooled over the "
+            f"last {k} loops")
+    if varies.any():
+        dlc = loop_dlc[:, varies]
+        spread = float(np.max((dlc.max(axis=0) - dlc.min(axis=0)) / mean_dlc[varies]))
+        error = float(np.max(dlc.std(axis=0) / np.sqrt(k) / mean_dlc[varies]))
+        head += (f", whose DLC differ by up to {spread:.1%} (the pooled value's standard "
+                 f"error about {error:.1%})")
+    airborne = [labels[i] for i in np.flatnonzero(~varies)]
+    if airborne:
+        shown = ", ".join(airborne[:4]) + (f" and {len(airborne) - 4} more"
+                                           if len(airborne) > 4 else "")
+        who = ("no wheel touches" if not varies.any() else
+               f"{shown} never {'touches' if len(airborne) == 1 else 'touch'}")
+        head += (f"; {who} the road in those loops (in the air throughout: a DLC of 0 there "
+                 "says nothing of the road)")
+    return head + "; the histories are of the last loop"
 
 
 def _warn(line: str) -> str:

@@ -273,7 +273,7 @@ def test_parameters_recorded_and_other_runs_refused(in_process: Path, network: P
 @pytest.mark.parametrize(("extra", "needle"), [
     (["--speed", "80"], "--speed does not apply with --fleet"),
     (["--model", "axle"], "--model does not apply with --fleet"),
-    (["--exponent", "0"], "--exponent must be a number > 0"),
+    (["--exponent", "0"], "--exponent must be a number in (0, 20]"),
 ])
 def test_cli_refuses_in_one_line(network: Path, tmp_path: Path, extra: list[str],
                                  needle: str) -> None:

@@ -140,6 +140,11 @@ class FleetBatchParameters:
         in parallel. None (a ``--scheduler`` or a caller's client, whose workers may not
         see OUTDIR): the maps travel back with the outcome and this process writes them.
         Not recorded (it cannot change a number).
+    maps : bool
+        Write each section's map folder (``--maps``, the default); False (``--no-maps``)
+        keeps the rows and tables only (their hot spots included): a map is about 6.5 MB
+        a km of section at 5 cm. Not recorded: a later run with maps maps the sections
+        that have none.
     """
 
     fleet: Fleet
@@ -152,11 +157,14 @@ class FleetBatchParameters:
     start_m: float | None = None
     end_m: float | None = None
     maps_written_in: str | None = field(default=None, compare=False)
+    maps: bool = field(default=True, compare=False)
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.exponent, (int, float)) and math.isfinite(self.exponent)
-                and self.exponent > 0):
-            raise OptionError(f"--exponent must be a number > 0, got {self.exponent!r}")
+        from pitchroll.damage import check_exponent
+
+        if not isinstance(self.exponent, (int, float)):
+            raise OptionError(f"--exponent must be a number, got {self.exponent!r}")
+        check_exponent(self.exponent, "--exponent")
         if self.boundary not in ("closed", "lead-in", "periodic"):
             raise OptionError(f"--boundary must be closed, lead-in or periodic, got "
                               f"{self.boundary!r}")
@@ -272,7 +280,7 @@ def section_map(path: str | Path, params: FleetBatchParameters) -> tuple[dict[st
                                     reading=params.reading, workers=_threads())
     info["all_hotspots"] = list(fmap.hotspots)
     row = _row(path, info, [str(w.message) for w in said])
-    row["map"] = map_folder(path)
+    row["map"] = map_folder(path) if params.maps else None
     info.pop("all_hotspots")
     return row, (fmap, info, road)
 
@@ -324,7 +332,9 @@ def run_sections(paths: Sequence[str], params: FleetBatchParameters) -> dict[str
         except Exception as exc:  # noqa: BLE001 - every per-section failure becomes a row
             errors.append({"profile": str(path), "error": batch.error_text(exc)})
             continue
-        if params.maps_written_in is None:
+        if not params.maps:
+            pass
+        elif params.maps_written_in is None:
             maps[row["map"]] = written
         else:  # this machine: written here, before the outcome (and its part) exists; a
             # failure to write (a full disk) stops the batch, as a part that cannot be written
@@ -360,6 +370,8 @@ class FleetOutputFolder(batch.OutputFolder):
     def _has_map(self, row: dict[str, Any]) -> bool:
         from pitchroll.fleet import OUTPUT_FILES as MAP_FILES
 
+        if not getattr(self.params, "maps", True):
+            return True  # none asked for: a recorded row is done as it is
         folder = row.get("map")
         if not isinstance(folder, str) or Path(folder).is_absolute() or ".." in Path(
                 folder).parts:

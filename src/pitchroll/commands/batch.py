@@ -54,6 +54,10 @@ from pitchroll.numbers import NUMBER
 @click.option("--exponent", type=NUMBER, default=None,
               help="With --fleet: damage exponent n of the aggregate force [-], in (0, 20] "
                    "[default: 4].")
+@click.option("--maps/--no-maps", default=None,
+              help="With --fleet: write each section's force and damage map into "
+                   "OUT/maps/ (about 6.5 MB a km at 5 cm) [default: --maps]; --no-maps "
+                   "keeps the tables and their hot spots only.")
 @solver_option("spectral", "nonlinear")
 @quiet_option
 @profile_options
@@ -73,6 +77,7 @@ def command(
     retry_errors: bool,
     fleet_path: str | None,
     exponent: float | None,
+    maps: bool | None,
     solver: str,
     quiet: bool,
     units: str | None,
@@ -94,12 +99,14 @@ def command(
         fleet_batch.run(click.get_current_context(), inputs, fleet_path, outdir,
                         exponent=exponent, boundary=boundary, units=units, workers=workers,
                         scheduler=scheduler, timeout_s=batch.check_timeout(timeout_s),
-                        files_per_task=files_per_task, retry_errors=retry_errors, quiet=quiet)
+                        files_per_task=files_per_task, retry_errors=retry_errors, quiet=quiet,
+                        maps=True if maps is None else maps)
         return
-    if exponent is not None or speed_kmh is None:
+    if exponent is not None or maps is not None or speed_kmh is None:
         from pitchroll.errors import OptionError
 
         raise OptionError("--exponent applies with --fleet only" if exponent is not None
+                          else "--maps/--no-maps applies with --fleet only" if maps is not None
                           else "missing option --speed [km/h] (or --fleet FLEET.toml, whose "
                           "vehicles carry their speeds)")
     speed = speed_m_s(speed_kmh)

@@ -37,7 +37,7 @@ def refuse_one_vehicle_options(ctx: click.Context) -> None:
 def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: str, *,
         exponent: float | None, boundary: str, units: str | None, workers: int | None,
         scheduler: str | None, timeout_s: float, files_per_task: int | None,
-        retry_errors: bool, quiet: bool) -> None:
+        retry_errors: bool, quiet: bool, maps: bool = True) -> None:
     """Parse the fleet and the reading options, run the batch, print one summary line."""
     from pitchroll import fleet as fl
     from pitchroll import fleet_batch
@@ -58,6 +58,7 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
         spikes=meta.get("pitchroll.spikes", DEFAULT_SPIKES),
         start_m=meta.get("pitchroll.start"),
         end_m=meta.get("pitchroll.end"),
+        maps=maps,
     )
     done = 0
 
@@ -88,7 +89,9 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
             f"{summary.elapsed_s:.1f} s) in {summary.outdir}{where}; fleet "
             f"{params.fleet.name} ({params.fleet.n_cases} cases), exponent "
             f"{params.exponent:g}, boundary {boundary}; fleet.csv per section, "
-            f"worst_stretches.csv ranked, each section's map in {fleet_batch.MAPS_DIR}/",
+            "worst_stretches.csv ranked, "
+            + (f"each section's map in {fleet_batch.MAPS_DIR}/" if params.maps
+               else "no section maps (--no-maps)"),
             err=True,
         )
         worst = _worst(summary.outdir)

@@ -127,9 +127,93 @@ def test_window_and_offsets_are_plain_numbers(road: Path, option: str, value: st
 
 
 def test_usage_errors_are_one_line(road: Path) -> None:
-    # click lists the choices of a missing --model on separate lines
-    refused(["sweep", str(road), "--vehicle", "vbi2d-2a3-3d", "--speed", "80"], "--model")
-    refused(["vehicle"], "Usage")
+    # click lists the choices of a bad --model on separate lines
+    refused(["sweep", str(road), "--vehicle", "vbi2d-2a3-3d", "--model", "lorry", "--speed",
+             "80"], "--model", "lorry")
+    refused(["sweep", str(road), "--speed", "80"], "--model is required")  # a two-contact one
+
+
+@pytest.mark.parametrize("args", [[], ["vehicle"]])
+def test_no_arguments_print_the_help(args: list[str]) -> None:
+    """`pitchroll` and `pitchroll vehicle` alone print click's help, not one squeezed line."""
+    code, out, err = run(args)
+    assert code == 2
+    text = out + err
+    assert text.startswith("Usage: ") and not text.startswith("pitchroll: error")
+    assert "Commands:" in text and len(text.splitlines()) > 5
+    help_text = CliRunner().invoke(main, [*args, "--help"]).stdout
+    assert text.strip() == help_text.strip()
+
+
+def test_sweep_infers_a_whole_vehicle_as_analyze_does(road: Path) -> None:
+    """No --model with a whole-vehicle preset: the same points as --model vehicle."""
+    base = ["sweep", str(road), "--vehicle", "vbi2d-2a3-3d", "--speed", "80", "--set",
+            "body.1.mass=4000,5000", "--json"]
+    inferred = CliRunner().invoke(main, base)
+    given = CliRunner().invoke(main, [*base, "--model", "vehicle"])
+    assert inferred.exit_code == 0, inferred.stderr
+    assert inferred.stdout == given.stdout and '"points"' in inferred.stdout
+    refused([*base, "--model", "axle"], "whole vehicle", "--model vehicle")
+
+
+# ---------------------------------------------------------------- the chainage window
+@pytest.mark.parametrize(("option", "value"), [
+    ("--end", "1e6"), ("--end", "60.1"), ("--start", "1e6"), ("--start", "-5"),
+    ("--end", "-1"),
+])
+def test_window_ends_off_the_record_refused_alike(road: Path, option: str, value: str) -> None:
+    """One rule for both ends (the road runs 0-59.95 m): off the record, refused with its
+    range, never clipped."""
+    refused(["analyze", str(road), "--model", "axle", "--speed", "80", option, value],
+            f"{option} {float(value):g} m lies outside the record (0-59.95 m)")
+
+
+def test_window_ends_on_the_record_accepted(road: Path) -> None:
+    """The record's own ends (and a last station typed to fewer digits, within half a sample)
+    give the whole record: the same answer as no window."""
+    args = ["analyze", str(road), "--model", "axle", "--speed", "80", "--json"]
+    whole = CliRunner().invoke(main, args)
+    ends = CliRunner().invoke(main, [*args, "--start", "0", "--end", "59.97"])
+    assert whole.exit_code == ends.exit_code == 0, ends.stderr
+    import json
+
+    a, b = json.loads(whole.stdout), json.loads(ends.stdout)
+    assert a["dlc"] == b["dlc"]
+
+
+# ---------------------------------------------------------------- a full disk
+def test_full_disk_error_names_the_file(tmp_path: Path,
+                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    """A write's ENOSPC names no file; the line names the user's (atomic_path, write_profile),
+    and the temporary file is gone."""
+    if not Path("/dev/full").exists():
+        pytest.skip("needs /dev/full")
+    from pitchroll import io
+    from pitchroll.export import atomic_path
+
+    target = tmp_path / "out.csv"
+    with pytest.raises(OSError) as err, atomic_path(target), open("/dev/full", "w") as fh:
+        fh.write("x" * 100)
+        fh.flush()
+    assert err.value.filename == str(target) and err.value.errno == 28
+    assert list(tmp_path.iterdir()) == []
+
+    def full(profile: object, path: Path, **options: object) -> None:
+        with open("/dev/full", "w") as fh:
+            fh.write("x")
+            fh.flush()
+
+    io.write_profile(io.read_profile(_one_road(tmp_path)), tmp_path / "copy.csv")  # loads
+    monkeypatch.setitem(io._WRITERS, ".csv", full)
+    refused(["synth", "--class", "B", "--length", "100", "--dx", "0.05", "--out",
+             str(tmp_path / "s.csv")], f"{tmp_path / 's.csv'}: No space left on device")
+
+
+def _one_road(tmp_path: Path) -> Path:
+    path = tmp_path / "r.csv"
+    np.savetxt(path, np.column_stack([0.05 * np.arange(400), np.zeros((400, 2))]),
+               delimiter=",", header="distance_m,left,right", comments="")
+    return path
 
 
 # ---------------------------------------------------------------- the handler's last lines

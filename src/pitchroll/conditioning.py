@@ -35,8 +35,18 @@ FLAT_RUN_M = 1.0
 FLAT_WARN_SHARE = 0.1
 
 
+#: How far past the record's first or last station a window end may lie [samples]: half a
+#: sample, so that ``--end 199.95`` is the last station 199.9500000001 of a file.
+WINDOW_TOLERANCE_SAMPLES = 0.5
+
+
 def window(profile: RoadProfile, start_m: float | None, end_m: float | None) -> RoadProfile:
     """The samples with ``start_m <= x <= end_m`` [m] (``--start/--end``), recorded.
+
+    One rule for both ends: each given end must lie on the record, from its first station to
+    its last (within half a sample, :data:`WINDOW_TOLERANCE_SAMPLES`, for a station typed
+    with fewer digits than the file holds); a window end off the record is refused, never
+    clipped, so that the window analysed is the window asked for.
 
     Parameters
     ----------
@@ -47,20 +57,22 @@ def window(profile: RoadProfile, start_m: float | None, end_m: float | None) -> 
     Raises
     ------
     ProfileError
-        The window lies outside the record, is reversed, or keeps too few samples.
+        An end lies off the record (one line naming the record's range), the window is
+        reversed, or keeps too few samples.
     """
     if start_m is None and end_m is None:
         return profile
     x = profile.distance_m
     lo = float(x[0]) if start_m is None else float(start_m)
     hi = float(x[-1]) if end_m is None else float(end_m)
+    slack = WINDOW_TOLERANCE_SAMPLES * profile.dx_m
     for name, value in (("--start", start_m), ("--end", end_m)):
         if value is not None and not math.isfinite(value):
             raise ProfileError(f"{profile.source}: {name} must be a finite number of m, "
                                f"got {value!r}")
-    if (start_m is not None and lo > x[-1]) or (end_m is not None and hi < x[0]):
-        raise ProfileError(f"{profile.source}: window {lo:g}-{hi:g} m lies outside the record "
-                           f"({x[0]:g}-{x[-1]:g} m)")
+        if value is not None and not x[0] - slack <= value <= x[-1] + slack:
+            raise ProfileError(f"{profile.source}: {name} {value:g} m lies outside the record "
+                               f"({x[0]:g}-{x[-1]:g} m); give a window on the record")
     if hi <= lo:
         raise ProfileError(f"{profile.source}: --end {hi:g} m must lie after --start {lo:g} m")
     return profile.slice(lo, hi)

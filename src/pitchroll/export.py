@@ -243,11 +243,19 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 
 def _renamed(exc: BaseException, tmp: str, target: Path) -> BaseException | None:
     """`exc` with the temporary path replaced by the target's, or None if it names neither."""
+    if isinstance(exc, OSError) and exc.filename is None:  # a write's "No space left on
+        try:  # device" names no file: name the user's
+            return type(exc)(exc.errno, exc.strerror or str(exc), str(target))
+        except TypeError:  # an OSError subclass with a constructor of its own
+            return None
     if isinstance(exc, OSError) and exc.filename is not None:
         name = os.fspath(exc.filename)
         if isinstance(name, str) and name.startswith(tmp):
             return type(exc)(exc.errno, exc.strerror or str(exc), str(target) + name[len(tmp):])
         return None
+    if isinstance(exc, RuntimeError) and str(exc).startswith("NetCDF:"):  # netCDF4, full disk
+        return OptionError(f"{shown(target)}: writing failed ({exc}): is the disk full or the "
+                           "folder not writable? The file was not written")
     text = str(exc)
     if not isinstance(exc, Exception) or tmp not in text:
         return None

@@ -216,7 +216,12 @@ def write_profile(profile: RoadProfile, path: str | Path, **options: Any) -> Non
             f"{p}: cannot write profiles with suffix '{p.suffix}'; allowed: "
             f"{', '.join(sorted(k for k in _WRITERS if k.startswith('.')))}"
         )
-    writer(profile, p, **options)
+    try:
+        writer(profile, p, **options)
+    except OSError as exc:  # a full disk's write error names no file: name the user's
+        if exc.filename is not None:
+            raise
+        raise OSError(exc.errno, exc.strerror or str(exc), str(p)) from None
 
 
 def supported_suffixes() -> list[str]:

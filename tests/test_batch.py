@@ -439,8 +439,10 @@ def test_reading_options_reach_the_workers(tmp_path: Path) -> None:
     warn = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s)
     keep = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="keep")
     assert warn.spikes == "warn" and warn.to_dict()["spikes"] == "warn"
-    assert batch.run_task([str(src)], warn)["results"] == batch.run_task([str(src)], keep)[
-        "results"]
+    warned, kept = (batch.run_task([str(src)], q)["results"] for q in (warn, keep))
+    assert [r | {"warnings": ""} for r in warned] == [r | {"warnings": ""} for r in kept]
+    assert "isolated spike" in warned[0]["warnings"]  # warn says so in the row; keep does not
+    assert "spike" not in kept[0]["warnings"]
     assert not warn.differences(keep.to_dict()) and not keep.differences(warn.to_dict())
     remove = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="remove")
     assert remove.differences(warn.to_dict()) == ["spikes 'warn' there, 'remove' now"]

@@ -101,8 +101,10 @@ SCHEDULER_INFO_INTERVAL_S = 0.25
 RESULT_COLUMNS = (
     "profile", "contact", "dlc", "rdf_std", "static_load", "force_std",
     "iri_left", "iri_right", "length_m", "lift_off_fraction", "footprint_m", "bandwidth_hz",
-    "band_limited",
+    "band_limited", "warnings",
 )
+#: The result columns that hold numbers (checked in every part read back).
+NUMERIC_RESULT_COLUMNS = RESULT_COLUMNS[1:-1]
 #: Units of the result columns.
 RESULT_UNITS = {
     "dlc": "-", "rdf_std": "N/s", "static_load": "N", "force_std": "N",
@@ -394,7 +396,9 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
     Returns
     -------
     list of dict
-        Keys :data:`RESULT_COLUMNS`; ``profile`` is ``str(path)``.
+        Keys :data:`RESULT_COLUMNS`; ``profile`` is ``str(path)``; ``warnings`` the
+        warning lines reading and solving gave (spikes, bridged gaps, flat ends, lift-off,
+        band ...), what ``pitchroll analyze`` would print, joined by "; " ("" if none).
 
     Raises
     ------
@@ -406,8 +410,9 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
     from pitchroll.io import read_conditioned
     from pitchroll.spectral import analyze
 
-    with warnings.catch_warnings():  # workers have no terminal; what was done is recorded
-        warnings.simplefilter("ignore")
+    # workers have no terminal: what `pitchroll analyze` would say goes into the rows
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
         profile = read_conditioned(
             path, units=params.units, crg_offsets_m=params.crg_offsets_m,
             spikes=params.spikes, envelope_m=params.envelope_m,
@@ -416,8 +421,8 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
     solve = analyze
     if params.solver == "nonlinear":
         from pitchroll.nonlinear import simulate as solve
-    with warnings.catch_warnings():  # recorded in the row (lift-off, band) instead
-        warnings.simplefilter("ignore")
+    with warnings.catch_warnings(record=True) as said_solving:  # also lift-off, band
+        warnings.simplefilter("always")
         if params.model == "vehicle":  # a whole vehicle: one row per wheel
             from pitchroll import multibody
             from pitchroll.nonlinear import simulate_vehicle
@@ -433,6 +438,8 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
             )
     lift = result.lift_off_fraction
     iri_left, iri_right = whole_profile_iri(profile)
+    told = "; ".join(dict.fromkeys(" ".join(str(w.message).split())
+                                   for w in [*said, *said_solving]))
     return [
         {
             "profile": str(path),
@@ -448,6 +455,7 @@ def analyze_file(path: str | Path, params: BatchParameters) -> list[dict[str, An
             "footprint_m": float(result.footprint_m[i]),
             "bandwidth_hz": float(result.bandwidth_hz),
             "band_limited": int(result.band_limited),
+            "warnings": told,
         }
         for i in range(result.n_contacts)
     ]
@@ -512,7 +520,7 @@ def _bad_part(part: Path, why: str) -> BatchError:
     )
 
 
-def _checked_part(part: Path, numeric: Sequence[str] = RESULT_COLUMNS[1:]) -> dict[str, Any]:
+def _checked_part(part: Path, numeric: Sequence[str] = NUMERIC_RESULT_COLUMNS) -> dict[str, Any]:
     """A part file's content, checked field by field (a tampered part is refused); every
     result row holds a number in each of `numeric`."""
     try:
@@ -529,6 +537,10 @@ def _checked_part(part: Path, numeric: Sequence[str] = RESULT_COLUMNS[1:]) -> di
     for row in data["results"]:
         if not isinstance(row, dict) or not isinstance(row.get("profile"), str):
             raise _bad_part(part, "a result row without a profile")
+        said = row.get("warnings", "")  # text (a fleet section's: a list of lines); none
+        if not (isinstance(said, str) or (isinstance(said, list)  # in parts before it
+                                          and all(isinstance(w, str) for w in said))):
+            raise _bad_part(part, "a result row whose 'warnings' is not text")
         for column in numeric:
             value = row.get(column)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -603,7 +615,7 @@ def check_output_folder(path: str | Path, params: RunParameters) -> None:
 
 
 def read_parts(
-    folder: str | Path, numeric: Sequence[str] = RESULT_COLUMNS[1:],
+    folder: str | Path, numeric: Sequence[str] = NUMERIC_RESULT_COLUMNS,
 ) -> tuple[dict[str, list[dict[str, Any]]], dict[str, dict[str, Any]]]:
     """The latest outcome per profile in OUTDIR `folder`: result rows and error rows by path.
 
@@ -656,7 +668,7 @@ class OutputFolder:
 
     #: Columns every result row holds as a number, and their units (run.json); a subclass
     #: for other rows (:mod:`pitchroll.fleet_batch`) sets its own and its `consolidate`.
-    numeric_columns: tuple[str, ...] = RESULT_COLUMNS[1:]
+    numeric_columns: tuple[str, ...] = NUMERIC_RESULT_COLUMNS
     units: dict[str, str] = RESULT_UNITS
 
     def __init__(self, path: str | Path, params: Any) -> None:
@@ -753,7 +765,7 @@ class OutputFolder:
         import pandas as pd
 
         results, errors = self.read_parts()
-        rows = [row | {"profile": shown(row["profile"])}
+        rows = [{"warnings": ""} | row | {"profile": shown(row["profile"])}
                 for f in sorted(results) for row in results[f]]
         table = pd.DataFrame(rows, columns=list(RESULT_COLUMNS))
         table = table.astype({"contact": "int64"} | {c: "float64" for c in RESULT_UNITS})

@@ -159,6 +159,23 @@ def command(
             err=True,
         )
     _say_lift_off(summary, solver)
+    _say_warnings(summary)
+
+
+def _say_warnings(summary: Any) -> None:
+    """One warning line when profiles of the folder have warnings (rows' ``warnings``)."""
+    table = summary.outdir / "results.csv"
+    if summary.n_results == 0 or not table.is_file():
+        return
+    import pandas as pd
+
+    from pitchroll.warn import emit
+
+    rows = pd.read_csv(table, usecols=["profile", "warnings"], keep_default_na=False)
+    warned = rows.loc[rows["warnings"] != "", "profile"].nunique()
+    if warned:
+        emit(f"{summary.outdir}: {warned} of {rows['profile'].nunique()} profiles have "
+             "warnings (the warnings column of results.csv)")
 
 
 for _param in command.params:  # --speed: required unless --fleet (checked in the command)

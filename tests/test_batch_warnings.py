@@ -1,0 +1,69 @@
+"""``pitchroll batch`` records in each row what ``pitchroll analyze`` warns of on the same
+file with the same options (spikes, flat ends, lift-off ...): the warnings column, the same
+lines, and one summary line; a part written before the column still reads."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from click.testing import CliRunner
+
+from conftest import real_file
+from pitchroll import batch
+from pitchroll.cli import main
+
+OPTIONS = ["--model", "quarter", "--speed", "80"]
+
+
+def _warning_lines(stderr: str) -> list[str]:
+    return [" ".join(ln.removeprefix("pitchroll: warning: ").split())
+            for ln in stderr.splitlines() if ln.startswith("pitchroll: warning: ")]
+
+
+@pytest.mark.parametrize("name", [("michalsorel-iri", "profile_1.txt"),
+                                  ("chrono-krc-rms-courses", "detrended_rms_course_1in.crg")])
+def test_rows_hold_what_analyze_warns_of(name: tuple[str, str], tmp_path: Path) -> None:
+    path = str(real_file(*name))
+    alone = CliRunner().invoke(main, ["analyze", path, *OPTIONS])
+    assert alone.exit_code == 0, alone.output
+    expected = _warning_lines(alone.stderr)
+    assert expected  # both files give warnings (spikes / flat ends, lift-off)
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["batch", path, *OPTIONS, "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    table = pd.read_csv(out / "results.csv", keep_default_na=False)
+    assert table["warnings"].tolist() == ["; ".join(expected)]
+    assert pd.read_parquet(out / "results.parquet")["warnings"].tolist() == ["; ".join(expected)]
+    assert f"{out}: 1 of 1 profiles have warnings" in result.stderr
+
+
+def test_a_quiet_file_has_an_empty_warnings_cell(tmp_path: Path) -> None:
+    from pitchroll.io import write_profile
+    from pitchroll.synthetic import synthesize
+
+    road = tmp_path / "road.csv"
+    write_profile(synthesize(300.0, 0.05, iso_class="A", seed=4), road)
+    result = CliRunner().invoke(main, ["batch", str(road), *OPTIONS, "--out",
+                                       str(tmp_path / "out")])
+    assert result.exit_code == 0, result.output
+    table = pd.read_csv(tmp_path / "out" / "results.csv", keep_default_na=False)
+    assert table["warnings"].tolist() == [""]
+    assert "have warnings" not in result.stderr
+
+
+def test_a_part_from_before_the_column_reads_as_no_warnings(tmp_path: Path) -> None:
+    folder = tmp_path / "out"
+    (folder / batch.PARTS_DIR).mkdir(parents=True)
+    row = {c: 1.0 for c in batch.NUMERIC_RESULT_COLUMNS} | {"profile": "/a.csv", "contact": 1}
+    (folder / batch.PARTS_DIR / "0001.json").write_text(
+        json.dumps({"files": ["/a.csv"], "results": [row], "errors": []}))
+    results, _ = batch.read_parts(folder)
+    assert "warnings" not in results["/a.csv"][0]
+    bad = row | {"warnings": 3}
+    (folder / batch.PARTS_DIR / "0001.json").write_text(
+        json.dumps({"files": ["/a.csv"], "results": [bad], "errors": []}))
+    with pytest.raises(batch.BatchError, match="'warnings' is not text"):
+        batch.read_parts(folder)

@@ -740,8 +740,10 @@ def test_tampered_folder_refused_in_one_line(tmp_path: Path, profiles: Path) -> 
         assert len(result.output.strip().splitlines()) == 1
     part.write_text(good)
     run_file = out / batch.RUN_FILE
-    for text in ("[]", '{"format": "pitchroll-batch", "parameters": [1]}',
-                 '{"format": "pitchroll-batch", "parameters": {"vehicle": {"a": [1]}}}'):
+    method = f'"method": {batch.METHOD_VERSION}'
+    for text in ("[]", '{"format": "pitchroll-batch", ' + method + ', "parameters": [1]}',
+                 '{"format": "pitchroll-batch", ' + method
+                 + ', "parameters": {"vehicle": {"a": [1]}}}'):
         run_file.write_text(text)
         with pytest.raises(OptionError, match="not a pitchroll batch record|other parameters"):
             batch.run_batch(roads, params(), out)

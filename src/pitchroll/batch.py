@@ -119,6 +119,12 @@ RUN_FILE = "run.json"
 PARTS_DIR = "parts"
 _FORMAT = "pitchroll-batch"
 _FORMAT_VERSION = 1
+#: The version of the numbers: raised whenever a change gives other numbers for the same
+#: file and options, so that a batch folder never mixes the numbers of two methods (its
+#: run.json records it; a folder without one is method 1). 1: up to the closed loop's
+#: length rule of 2026-12 (an 11-smooth length, odd for one loop in five); 2: the loop is
+#: always of even length (other closed-boundary numbers for those profiles).
+METHOD_VERSION = 2
 
 
 class BatchError(PitchrollError):
@@ -553,20 +559,32 @@ def _checked_part(part: Path, numeric: Sequence[str] = NUMERIC_RESULT_COLUMNS) -
 
 
 def _read_run_file(run_file: Path) -> dict[str, Any]:
-    """The parameters recorded in run.json (a damaged or foreign one is refused)."""
+    """The parameters recorded in run.json (a damaged or foreign one is refused, and so
+    is one whose numbers came from another :data:`METHOD_VERSION`)."""
     try:
         recorded = json.loads(run_file.read_bytes().decode("utf-8"))
         if not isinstance(recorded, dict) or recorded.get("format") != _FORMAT:
+            raise ValueError
+        method = recorded.get("method", 1)
+        if not isinstance(method, int) or isinstance(method, bool):
             raise ValueError
         parameters = recorded["parameters"]
         if not isinstance(parameters, dict) or not (isinstance(parameters.get("vehicle"), dict)
                                                     or isinstance(parameters.get("fleet"), dict)):
             raise ValueError
-        return parameters
     except (OSError, ValueError, KeyError, TypeError):
         raise OptionError(
             f"--out {shown(run_file.parent)}: {RUN_FILE} is not a pitchroll batch record"
         ) from None
+    if method != METHOD_VERSION:
+        made_by = recorded.get("pitchroll_version")
+        if not (isinstance(made_by, str) and made_by.isprintable() and len(made_by) <= 40):
+            made_by = "an earlier version"
+        raise OptionError(
+            f"--out {shown(run_file.parent)}: computed by pitchroll's method {method} "
+            f"({made_by}); this version computes by method {METHOD_VERSION}, whose numbers "
+            "differ for some profiles: choose another folder (or move this one aside)")
+    return parameters
 
 
 def check_output_folder(path: str | Path, params: RunParameters) -> None:
@@ -694,9 +712,13 @@ class OutputFolder:
             check_output_folder(p, self.params)  # again, now that no one else can write
             run_file = p / RUN_FILE
             if not run_file.exists():
+                from pitchroll import __version__
+
                 record = {
                     "format": _FORMAT,
                     "version": _FORMAT_VERSION,
+                    "method": METHOD_VERSION,
+                    "pitchroll_version": __version__,
                     "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
                     "parameters": self.params.to_dict(),
                     "units": self.units,

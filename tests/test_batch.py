@@ -402,6 +402,10 @@ def test_file_that_kills_workers_becomes_error_row(tmp_path: Path, profiles: Pat
             client.register_plugin(_CrashOnPoison(), name="crash-on-poison")
             summary = batch.run_batch([roads], params(), tmp_path / "out", client=client,
                                       files_per_task=7)
+            # the nannies are still restarting the killed workers: let them finish before
+            # the cluster closes (closing a nanny mid-restart fails inside distributed,
+            # "can only join a started process", seen once under load)
+            client.wait_for_workers(2, timeout=120)
     finally:
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
     assert (summary.n_results, summary.n_errors) == (6, 1)

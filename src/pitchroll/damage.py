@@ -135,7 +135,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -1328,6 +1328,14 @@ def scenario(
         r = analyze(profile, v, model, speed_m_s, spacing_m=spacing_m, boundary=boundary)
         return assess(r, exponent, structural_number, terminal_serviceability)
 
+    return _scenario(run, payload_factor, payload_fraction, legal, distribution=distribution)
+
+
+def _scenario(run: Callable[[float], DamageAssessment], payload_factor: float,
+              payload_fraction: float, legal: DamageAssessment | None, *,
+              distribution: str | None = None, payload_body: str | None = None) -> Scenario:
+    """The scenario of `run` (an assessment at a payload factor) at `payload_factor` and at
+    the legal load (1, unless `legal` is given or the factor is 1 already)."""
     loaded = run(payload_factor)
     if legal is None:
         legal = loaded if payload_factor == 1.0 else run(1.0)
@@ -1337,6 +1345,7 @@ def scenario(
         payload_fraction=float(payload_fraction),
         loaded=loaded,
         legal=legal,
+        payload_body=payload_body,
     )
 
 
@@ -1392,17 +1401,7 @@ def vehicle_scenario(
                               footprint_m=footprint_m, histories=True)
         return assess(r, exponent, structural_number, terminal_serviceability)
 
-    loaded = run(payload_factor)
-    if legal is None:
-        legal = loaded if payload_factor == 1.0 else run(1.0)
-    return Scenario(
-        payload_factor=float(payload_factor),
-        distribution=None,
-        payload_fraction=float(payload_fraction),
-        loaded=loaded,
-        legal=legal,
-        payload_body=body,
-    )
+    return _scenario(run, payload_factor, payload_fraction, legal, payload_body=body)
 
 
 def scenario_table(

@@ -145,15 +145,14 @@ def main() -> None:
     omega = rs.kappa_rad_per_m * SPEED
     core = multibody._Core([v])
     inputs = multibody._WheelInputs(rs, v, v.wheel_footprint_m, multibody.PASS_BLOCK)
-    weights = multibody._parts_weights(rs, omega, True)
-    sums = multibody._periodic_pass(rs, core, [inputs], omega, multibody.PASS_BLOCK, weights)
+    sums = multibody._periodic_pass(rs, core, [inputs], SPEED, multibody.PASS_BLOCK, True)
     stages = {
         "set-up": lambda: multibody.setup(road, v, SPEED),
         "road spectrum": lambda: spectral.road_spectrum(st),
         "one pass (inputs, solve, sums, body)": lambda: multibody._periodic_pass(
-            rs, core, [inputs], omega, multibody.PASS_BLOCK, weights),
+            rs, core, [inputs], SPEED, multibody.PASS_BLOCK, True),
         "lift-off check (10 inverse FFTs)": lambda: multibody._lift_off(
-            sums["spectra32"][0], rs.n_fft, 0, rs.n_data, v.static_load_N),
+            [s[0] for s in sums["spectra32"]], rs.n_fft, 0, rs.n_data, v.static_load_N),
     }
     parts = []
     for name, func in stages.items():

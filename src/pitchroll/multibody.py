@@ -97,8 +97,14 @@ def setup(
     *,
     boundary: str = bnd.DEFAULT_BOUNDARY,
     lead_in_m: float | None = None,
+    room_samples: int = 0,
 ) -> bnd.Setup:
-    """Validate the options and condition the profile's tracks for a whole vehicle."""
+    """Validate the options and condition the profile's tracks for a whole vehicle.
+
+    `room_samples` (``lead-in``): samples per row the conditioned tracks' buffer holds at
+    least, the transform length + 2 of a road spectrum made in place
+    (:func:`pitchroll.boundary.condition`).
+    """
     if boundary not in bnd.BOUNDARIES:
         raise OptionError(f"unknown boundary '{boundary}'; allowed: {', '.join(bnd.BOUNDARIES)}")
     if not (isinstance(speed_m_s, (int, float)) and math.isfinite(speed_m_s) and speed_m_s > 0):
@@ -130,7 +136,7 @@ def setup(
         else:
             lead = float(lead_in_m)
     return bnd.condition(profile, profile.elevation_m[:paths], model="vehicle",
-                         boundary=boundary, lead_m=lead)
+                         boundary=boundary, lead_m=lead, room_samples=room_samples)
 
 
 def pad_samples(vehicles: Sequence[AssembledVehicle], speed_m_s: float, dx_m: float) -> int:
@@ -609,29 +615,38 @@ def analyze_many(
         if v.coordinates != first.coordinates or v.wheel_labels != first.wheel_labels:
             raise OptionError("analyze_many needs vehicles of one structure (same bodies, "
                               "groups and axles)")
-    st = setup(profile, first, speed_m_s, boundary=boundary, lead_in_m=lead_in_m)
-    pad = pad_samples(vehicles, speed_m_s, st.dx_m) if st.boundary == "lead-in" else 0
-    road = road_spectrum(st, pad)
-    omega = road.kappa_rad_per_m * speed_m_s
+    pad = room = 0
+    if boundary == "lead-in":  # the transform's length first, for room in the set-up
+        pad = pad_samples(vehicles, speed_m_s, profile.dx_m)
+        room = bnd.transform_length(profile.n_samples, pad) + 2
+    st = setup(profile, first, speed_m_s, boundary=boundary, lead_in_m=lead_in_m,
+               room_samples=room)
+    # the conditioned tracks are not needed after the transform: it is done in their place
+    road = road_spectrum(st, pad, overwrite=True)
+    st = road.setup
+    n_freq = road.kappa_rad_per_m.size
     feet = [footprints(v, footprint_m) for v in vehicles]
     same_inputs = all(np.array_equal(v.wheel_x_m, first.wheel_x_m) and np.array_equal(f, feet[0])
                       for v, f in zip(vehicles, feet, strict=True))
     wanted = points if body_outputs else None
     out: list[Result] = []
     if road.setup.periodic and not histories:
-        step = max(1, LIFT_CHECK_ELEMENTS // max(1, omega.size * first.n_wheels))
+        step = max(1, LIFT_CHECK_ELEMENTS // max(1, n_freq * first.n_wheels))
         block = max(512, PASS_BLOCK // min(step, len(vehicles)))
-        weights = _parts_weights(road, omega, wanted is not None)
         shared = _WheelInputs(road, first, feet[0], block) if same_inputs else None
         for a in range(0, len(vehicles), step):
             chunk = list(vehicles[a : a + step])
             inputs = ([shared] if shared is not None else
                       [_WheelInputs(road, v, feet[a + p], block) for p, v in enumerate(chunk)])
-            sums = _periodic_pass(road, _Core(chunk), inputs, omega, block, weights)
+            sums = _periodic_pass(road, _Core(chunk), inputs, speed_m_s, block,
+                                  wanted is not None)
+            if a + step >= len(vehicles):  # the road spectrum is not needed any more
+                _into_road_buffer(road, sums["spectra32"])
             for p, v in enumerate(chunk):
                 out.append(_periodic_result(profile, st, road, v, speed_m_s, feet[a + p],
                                             sums, p, wanted))
         return out
+    omega = road.kappa_rad_per_m * speed_m_s
     if same_inputs:
         z_w: CArray = wheel_spectra(road, first, feet[0])
     else:
@@ -656,23 +671,59 @@ LIFT_CHECK_ELEMENTS = 1 << 20
 PASS_BLOCK = 2048
 
 
-def _parts_weights(road: RoadSpectrum, omega: Array, body: bool
+def _into_road_buffer(road: RoadSpectrum, spectra32: list[NDArray[np.complex64]]) -> None:
+    """Move as many wheels' single-precision force spectra (:func:`_periodic_pass`, one
+    array per wheel) as fit into the road spectrum's buffer, which is not needed any more,
+    and let go of their own arrays: the lift-off check then holds the spectra in less
+    memory (a two-track road's buffer holds four wheels' spectra). The same values."""
+    if not spectra32:
+        return
+    shape, size = spectra32[0].shape, spectra32[0].size
+    k = 0
+    for row in road.spectra:
+        if not (row.flags.c_contiguous and row.flags.writeable):
+            continue
+        room = row.view(np.complex64)  # the row's bytes as single-precision values
+        for j in range(room.size // size):
+            if k == len(spectra32):
+                return
+            moved = room[j * size : (j + 1) * size].reshape(shape)
+            moved[...] = spectra32[k]
+            spectra32[k] = moved  # the wheel's own array is freed here
+            k += 1
+
+
+def _parts_weights(road: RoadSpectrum, omega: Array, body: bool, sl: slice | None = None
                    ) -> tuple[Array, Array, Array | None]:
     """Parseval's weights w, w omega^2 and (for `body`) w omega^4, each repeated for the
-    interleaved real and imaginary parts of a spectrum (length 2F)."""
-    weight = _parseval_weights(road)
+    interleaved real and imaginary parts of a spectrum (length 2F); with `sl`, those of
+    the bins `sl` only (`omega` then the bins' own, the same numbers as the slice
+    ``2 sl.start : 2 sl.stop`` of the whole: elementwise products)."""
+    weight = _parseval_weights(road) if sl is None else _parseval_weights_block(road, sl)
     w_rate = weight * omega**2
     return (np.repeat(weight, 2), np.repeat(w_rate, 2),
             np.repeat(w_rate * omega**2, 2) if body else None)
+
+
+def _parseval_weights_block(road: RoadSpectrum, sl: slice) -> Array:
+    """The bins `sl` of :func:`_parseval_weights` (no array of the spectrum's length)."""
+    size = road.kappa_rad_per_m.size
+    a, b = sl.start or 0, min(sl.stop, size)
+    weight = np.full(b - a, 2.0)
+    if a == 0:
+        weight[0] = 0.0
+    if b == size and road.n_fft % 2 == 0:
+        weight[-1] = 0.0
+    return weight
 
 
 def _periodic_pass(
     road: RoadSpectrum,
     core: _Core,
     inputs: Sequence[_WheelInputs],
-    omega: Array,
+    speed_m_s: float,
     block: int,
-    weights: tuple[Array, Array, Array | None],
+    body: bool,
 ) -> dict[str, Any]:
     """One pass over blocks of frequencies on a periodic boundary: solve, accumulate
     Parseval's sums, keep the force spectra in single precision for the lift-off check.
@@ -683,55 +734,68 @@ def _periodic_pass(
     the real parts of the core coordinates' weighted cross-spectral matrices,
     ``s0 = Re sum_k w_k q_k q_k^H`` and ``s4 = Re sum_k w_k omega_k^4 q_k q_k^H``: for a
     real row r, ``r^T s r = sum_k w_k |r q_k|^2`` (body outputs: :func:`_body_stds_cross`).
+
+    The frequencies ``omega = kappa v`` (`speed_m_s` [m/s]) and the weights are made block
+    by block: besides the single-precision spectra, nothing of the spectrum's length.
     """
     P, nw, nc = core.P, core.nw, core.nc
-    body = weights[2] is not None
     order: slice | NDArray[np.int_] = core.order
     if np.array_equal(core.order, np.arange(nw)):
         order = slice(None)  # the wheels' own order: plain slices below
-    F = omega.size
-    w_force, w_rate, w_acc = weights
+    kappa = road.kappa_rad_per_m
+    F = kappa.size
     sums: dict[str, Any] = {
         "force": np.zeros((P, nw)), "rate": np.zeros((P, nw)),
-        "spectra32": np.empty((P, nw, F), dtype=np.complex64),
+        # one array per wheel (P, F): :func:`_into_road_buffer` can free them one by one
+        "spectra32": [np.empty((P, F), dtype=np.complex64) for _ in range(nw)],
     }
     if body:
         sums.update(stroke=np.zeros((P, nw)), s0=np.zeros((P, nc, nc)),
                     s4=np.zeros((P, nc, nc)))
     for a in range(0, F, block):
         sl = slice(a, min(F, a + block))
-        parts_sl = slice(2 * sl.start, 2 * sl.stop)  # the interleaved parts' weights
+        omega = kappa[sl] * speed_m_s
+        # the interleaved parts' weights of these bins
+        w_force, w_rate, w_acc = _parts_weights(road, omega, body, sl)
         z = (inputs[0].block(sl, core.order)[None] if len(inputs) == 1
              else np.stack([i.block(sl, core.order) for i in inputs]))
-        forces, q, strokes = core.block(omega[sl], z, stroke=body)  # wheels in slot order
+        forces, q, strokes = core.block(omega, z, stroke=body)  # wheels in slot order
         # |F_k|^2 = re^2 + im^2: one real product of the interleaved parts with the weights
         power = np.square(forces.view(np.float64))  # (P, nw, 2f)
-        sums["force"][:, order] += power @ w_force[parts_sl]
-        sums["rate"][:, order] += power @ w_rate[parts_sl]
-        sums["spectra32"][:, order, sl] = forces
+        sums["force"][:, order] += power @ w_force
+        sums["rate"][:, order] += power @ w_rate
+        for i, w in enumerate(core.order):
+            sums["spectra32"][w][:, sl] = forces[:, i]
         if body:
             assert strokes is not None and w_acc is not None
             np.square(strokes.view(np.float64), out=power)
-            sums["stroke"][:, order] += power @ w_force[parts_sl]
+            sums["stroke"][:, order] += power @ w_force
             # the real parts of sum_k w_k q_k q_k^H (all a real row's variance needs),
             # from the interleaved parts: sum over 2f reals of w x x^T
             parts = q.view(np.float64)  # (P, nc, 2f)
             parts_t = np.swapaxes(parts, 1, 2)
-            sums["s0"] += (parts * w_force[parts_sl]) @ parts_t
-            sums["s4"] += (parts * w_acc[parts_sl]) @ parts_t
+            sums["s0"] += (parts * w_force) @ parts_t
+            sums["s4"] += (parts * w_acc) @ parts_t
     return sums
 
 
-def _lift_off(spectra32: NDArray[np.complex64], n_fft: int, first: int, n_data: int,
-              static_N: Array) -> Array:
+def _lift_off(spectra32: Sequence[NDArray[np.complex64]] | NDArray[np.complex64], n_fft: int,
+              first: int, n_data: int, static_N: Array) -> Array:
     """Share of the window each wheel's total load is <= 0, from its force spectrum in
     single precision (ample to tell a total load <= 0: a relative error of 1e-7), as
-    :func:`pitchroll.tire.lift_off_fraction` without widening the samples."""
-    check = np.fft.irfft(spectra32, n=n_fft, axis=-1)[..., first:n_data]
+    :func:`pitchroll.tire.lift_off_fraction` without widening the samples.
+
+    One wheel at a time (the same transforms as all at once, bit for bit): the working set
+    is one single-precision history, not every wheel's. `spectra32`: one spectrum per
+    wheel, (n_wheels, F) or a list of (F,).
+    """
     limit = -static_N.astype(np.float32)
-    lift = np.zeros(check.shape[0])
-    for w in np.flatnonzero(check.min(axis=-1) <= limit):  # counted where it happens only
-        lift[w] = np.count_nonzero(check[w] <= limit[w]) / check.shape[-1]
+    lift = np.zeros(len(spectra32))
+    for w, spectrum in enumerate(spectra32):
+        check = np.fft.irfft(spectrum, n=n_fft)[first:n_data]
+        if check.min() <= limit[w]:  # counted where it happens only
+            lift[w] = np.count_nonzero(check <= limit[w]) / check.size
+        del check
     return lift
 
 
@@ -750,7 +814,8 @@ def _periodic_result(
     n = road.n_fft
     f_std = np.sqrt(sums["force"][p]) / n
     r_std = np.sqrt(sums["rate"][p]) / n
-    lift = _lift_off(sums["spectra32"][p], n, st.first_sample, road.n_data, v.static_load_N)
+    lift = _lift_off([s[p] for s in sums["spectra32"]], n, st.first_sample, road.n_data,
+                     v.static_load_N)
     extras = {}
     if points is not None:
         extras = _body_summary(v, points, *_body_stds_cross(

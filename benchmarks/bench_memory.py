@@ -11,10 +11,14 @@ where sample bytes = samples x tracks x 8 (the float64 elevations the profile ho
 at 2^22). Measured: ``read`` (``pitchroll.io.read_profile``, the streaming reader),
 ``read+spectral`` (read, then ``spectral.analyze`` with the axle model at 80 km/h, no force
 histories, as ``pitchroll analyze`` runs it; the default closed boundary), ``read+lead-in``
-(the same with ``boundary="lead-in"``), with ``--time-domain`` also
+(the same with ``boundary="lead-in"``), ``read+vehicle`` (read, then ``multibody.analyze``
+of the 10-wheel 3-D tractor-semitrailer ``vbi2d-2a3-3d`` at 80 km/h, no force histories,
+body outputs included, the default closed boundary), with ``--time-domain`` also
 ``read+time-domain`` (``timedomain.simulate``), and ``old-read`` (the reader before the
 streaming one, kept here in a few lines as the baseline: the whole file in memory, split
-into lines, ``np.loadtxt``). The target of issue 14 is <= 4x for read+spectral.
+into lines, ``np.loadtxt``). The target of issue 14 is <= 4x for read+spectral; for
+read+vehicle, whose ten wheels' single-precision force spectra alone (the lift-off check's)
+are 2.5x, < 6x.
 
 Read time: new and old reader in one process, best of 3, and their ratio.
 
@@ -33,7 +37,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-MODES = ("old-read", "read", "read+spectral", "read+lead-in")
+MODES = ("old-read", "read", "read+spectral", "read+lead-in", "read+vehicle")
 #: With --time-domain (slow: minutes at 2^22).
 TIME_DOMAIN = "read+time-domain"
 
@@ -63,11 +67,13 @@ def child(mode: str, path: Path) -> None:
     import numpy as np  # noqa: F401  (imports before the baseline)
     import pyarrow.csv  # noqa: F401
 
-    from pitchroll import spectral, timedomain
+    from pitchroll import multibody, spectral, timedomain
+    from pitchroll.assembly import assemble, load_whole_vehicle
     from pitchroll.io import read_profile
     from pitchroll.vehicle import preset
 
     vehicle = preset("seed-truck-axle")
+    truck = assemble(load_whole_vehicle("vbi2d-2a3-3d"))
     Path("/proc/self/clear_refs").write_text("5")  # reset VmHWM to the current RSS
     before = _status("VmRSS")
     t0 = time.perf_counter()
@@ -76,6 +82,8 @@ def child(mode: str, path: Path) -> None:
         spectral.analyze(prof, vehicle, "axle", 80 / 3.6, histories=False)
     elif mode == "read+lead-in":
         spectral.analyze(prof, vehicle, "axle", 80 / 3.6, histories=False, boundary="lead-in")
+    elif mode == "read+vehicle":
+        multibody.analyze(prof, truck, 80 / 3.6, histories=False)
     elif mode == TIME_DOMAIN:
         timedomain.simulate(prof, vehicle, "axle", 80 / 3.6)
     seconds = time.perf_counter() - t0
@@ -133,7 +141,9 @@ def main() -> None:
                       f"bytes  ({seconds:.2f} s)")
             verdict = ("meets" if max(ratios["read+spectral"], ratios["read+lead-in"]) <= 4
                        else "misses")
-            print(f"  read+spectral (both boundaries) {verdict} the 4x target; "
+            vehicle_verdict = "meets" if ratios["read+vehicle"] < 6 else "misses"
+            print(f"  read+spectral (both boundaries) {verdict} the 4x target, read+vehicle "
+                  f"{vehicle_verdict} its 6x; "
                   "old reader / new reader memory "
                   f"{ratios['old-read'] / ratios['read']:.1f}x")
             new, old = read_times(path)

@@ -491,7 +491,7 @@ def core_response(
     """
     core = _Core(vehicles)
     P, F = core.P, omega.size
-    Z = (z_wheels if z_wheels.ndim == 3 else z_wheels[None])[:, core.order]
+    Z = z_wheels if z_wheels.ndim == 3 else z_wheels[None]  # slot order block by block
     forces = np.empty((P, core.nw, F), dtype=complex)
     qc = np.empty((P, core.nc, F), dtype=complex)
     stroke = np.empty((P, core.nw, F), dtype=complex)
@@ -499,7 +499,7 @@ def core_response(
     # traffic and no large temporaries
     for a in range(0, F, FREQUENCY_BLOCK):
         sl = slice(a, min(F, a + FREQUENCY_BLOCK))
-        f_b, q_b, s_b = core.block(omega[sl], Z[:, :, sl])
+        f_b, q_b, s_b = core.block(omega[sl], Z[:, core.order, sl])
         forces[:, core.order, sl] = f_b
         qc[:, :, sl] = q_b
         stroke[:, core.order, sl] = s_b
@@ -523,7 +523,11 @@ def _std(road: RoadSpectrum, spectra: CArray, speed_m_s: float, first: int) -> A
     if spectra.shape[0] == 0:
         return np.zeros(0)
     if not road.setup.periodic:
-        return statistics(road, spectra, speed_m_s, first, histories=False)[0]
+        # row by row: the working set is one history, not every row's (and no rates)
+        out = np.empty(spectra.shape[0])
+        for i, row in enumerate(spectra):
+            out[i] = np.fft.irfft(row, n=road.n_fft)[: road.n_data][first:].std()
+        return out
     return np.sqrt(_power_sums(spectra, _parseval_weights(road))) / road.n_fft
 
 
@@ -779,8 +783,9 @@ def _periodic_pass(
     return sums
 
 
-def _lift_off(spectra32: Sequence[NDArray[np.complex64]] | NDArray[np.complex64], n_fft: int,
-              first: int, n_data: int, static_N: Array) -> Array:
+def _lift_off(spectra32: Sequence[NDArray[np.complexfloating[Any, Any]]]
+              | NDArray[np.complexfloating[Any, Any]], n_fft: int, first: int, n_data: int,
+              static_N: Array) -> Array:
     """Share of the window each wheel's total load is <= 0, from its force spectrum in
     single precision (ample to tell a total load <= 0: a relative error of 1e-7), as
     :func:`pitchroll.tire.lift_off_fraction` without widening the samples.
@@ -791,8 +796,8 @@ def _lift_off(spectra32: Sequence[NDArray[np.complex64]] | NDArray[np.complex64]
     """
     limit = -static_N.astype(np.float32)
     lift = np.zeros(len(spectra32))
-    for w, spectrum in enumerate(spectra32):
-        check = np.fft.irfft(spectrum, n=n_fft)[first:n_data]
+    for w, spectrum in enumerate(spectra32):  # (double precision rows: rounded one by one)
+        check = np.fft.irfft(spectrum.astype(np.complex64, copy=False), n=n_fft)[first:n_data]
         if check.min() <= limit[w]:  # counted where it happens only
             lift[w] = np.count_nonzero(check <= limit[w]) / check.size
         del check
@@ -840,11 +845,17 @@ def _result(
 ) -> Result:
     """The :class:`Result` from the whole spectra (histories, or ``lead-in``)."""
     first = st.first_sample
-    f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
-                                              histories=histories)
+    if histories:
+        f_std, r_std, f_hist, r_hist = statistics(road, forces, speed_m_s, first,
+                                                  histories=True)
+    else:  # wheel by wheel: the working set is one wheel's histories, not every wheel's
+        f_hist = r_hist = None
+        f_std, r_std = np.empty(forces.shape[0]), np.empty(forces.shape[0])
+        for w in range(forces.shape[0]):
+            f_w, r_w, _, _ = statistics(road, forces[w : w + 1], speed_m_s, first)
+            f_std[w], r_std[w] = f_w[0], r_w[0]
     if f_hist is None:  # the lift-off check needs the force over the window
-        lift = _lift_off(forces.astype(np.complex64), road.n_fft, first, road.n_data,
-                         v.static_load_N)
+        lift = _lift_off(forces, road.n_fft, first, road.n_data, v.static_load_N)
     else:
         lift = lift_off_fraction(v.static_load_N, f_hist)
     extras = ({} if points is None
@@ -1056,13 +1067,20 @@ def body_outputs(
         cross = _body_stds_cross(v, points, s0, s4, road.n_fft)
         return _body_summary(v, points, *cross, _std(road, stroke, speed_m_s, first))
     disp_rows, acc_rows, g_rows, _ = _body_rows(v, points)
-    disp = _real_matmul(np.ascontiguousarray(disp_rows[:, :nc]), q)  # (3 n_bodies, F)
-    acc = -(omega * omega) * _real_matmul(np.ascontiguousarray(acc_rows[:, :nc]), q)
-    gstroke = _real_matmul(np.ascontiguousarray(g_rows[:, :nc]), q)
-    stds = _std(road, np.concatenate([disp, acc, stroke, gstroke]), speed_m_s, first)
-    nd, na, nw = disp_rows.shape[0], acc_rows.shape[0], v.n_wheels
-    return _body_summary(v, points, stds[:nd], stds[nd : nd + na],
-                         stds[nd + na + nw :], stds[nd + na : nd + na + nw])
+    w2 = omega * omega
+
+    def row_stds(rows: Array, factor: Array | None = None) -> Array:
+        # one output's spectrum at a time: no array of all the outputs' spectra
+        out = np.empty(rows.shape[0])
+        for i in range(rows.shape[0]):
+            spectrum = _real_matmul(np.ascontiguousarray(rows[i : i + 1, :nc]), q)
+            if factor is not None:
+                spectrum = -factor * spectrum
+            out[i] = _std(road, spectrum, speed_m_s, first)[0]
+        return out
+
+    return _body_summary(v, points, row_stds(disp_rows), row_stds(acc_rows, w2),
+                         row_stds(g_rows), _std(road, stroke, speed_m_s, first))
 
 
 # ---------------------------------------------------------------------- time domain

@@ -79,3 +79,28 @@ def test_spectra_moved_into_the_road_buffer_keep_their_values() -> None:
     for w, (s, c) in enumerate(zip(spectra, copies, strict=True)):
         np.testing.assert_array_equal(s, c)
         assert np.shares_memory(s, road.spectra) == (w < 4)
+
+
+def test_lead_in_holds_the_whole_spectra_once(truck: AssembledVehicle) -> None:
+    """``lead-in`` (and histories) solve the whole spectra at once: the wheel inputs, the
+    forces and the strokes (n_wheels rows each) and the core coordinates (n_core rows),
+    complex, of the transform's length; the statistics then go wheel by wheel and output
+    by output. tracemalloc's peak stays below those arrays plus six rows (the tracks'
+    buffer, the wavenumbers and frequencies, one output's histories) and 6 MiB
+    (measured 124 MiB against 128 MiB); the code before (a reordered copy of the inputs, every
+    wheel's and every body output's histories and rates at once) took 3x the bound."""
+    from pitchroll import boundary as bnd
+
+    road = synthesize((2**17 - 1) * 0.05, 0.05, iso_class="B", seed=2)
+    n_fft = bnd.transform_length(road.n_samples,
+                                 multibody.pad_samples([truck], SPEED, road.dx_m))
+    row = (n_fft // 2 + 1) * 16  # one complex spectrum [bytes]
+    multibody.analyze(road, truck, SPEED, histories=False, boundary="lead-in")
+    tracemalloc.start()
+    try:
+        multibody.analyze(road, truck, SPEED, histories=False, boundary="lead-in")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    bound = (3 * truck.n_wheels + truck.n_core + 6) * row + 6 * 2**20
+    assert peak <= bound, (peak / 2**20, bound / 2**20)

@@ -438,8 +438,7 @@ def test_reading_options_reach_the_workers(tmp_path: Path) -> None:
     assert p.differences(batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s).to_dict())
     with pytest.raises(OptionError, match="warn, keep, remove"):
         batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="drop")
-    # warn (the default of every command) is recorded as warn; it gives keep's numbers, so a
-    # resume may switch between the two, but not to or from remove
+    # warn (the default of every command) is recorded as warn; it gives keep's numbers
     warn = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s)
     keep = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="keep")
     assert warn.spikes == "warn" and warn.to_dict()["spikes"] == "warn"
@@ -447,7 +446,9 @@ def test_reading_options_reach_the_workers(tmp_path: Path) -> None:
     assert [r | {"warnings": ""} for r in warned] == [r | {"warnings": ""} for r in kept]
     assert "isolated spike" in warned[0]["warnings"]  # warn says so in the row; keep does not
     assert "spike" not in kept[0]["warnings"]
-    assert not warn.differences(keep.to_dict()) and not keep.differences(warn.to_dict())
+    # but not the same warnings column: a folder holds one rule, a resume keeps it
+    assert warn.differences(keep.to_dict()) == ["spikes 'keep' there, 'warn' now"]
+    assert keep.differences(warn.to_dict()) == ["spikes 'warn' there, 'keep' now"]
     remove = batch.BatchParameters(p.vehicle, "quarter", p.speed_m_s, spikes="remove")
     assert remove.differences(warn.to_dict()) == ["spikes 'warn' there, 'remove' now"]
     assert keep.differences(remove.to_dict()) == ["spikes 'remove' there, 'keep' now"]

@@ -67,3 +67,15 @@ def test_a_part_from_before_the_column_reads_as_no_warnings(tmp_path: Path) -> N
         json.dumps({"files": ["/a.csv"], "results": [bad], "errors": []}))
     with pytest.raises(batch.BatchError, match="'warnings' is not text"):
         batch.read_parts(folder)
+
+
+def test_a_resume_keeps_the_folders_spike_rule(tmp_path: Path) -> None:
+    """warn and keep give the same numbers but not the same warnings column: a folder made
+    with one is not resumed with the other (as batch --fleet refuses it)."""
+    path = str(real_file("michalsorel-iri", "profile_1.txt"))
+    out = str(tmp_path / "out")
+    assert CliRunner().invoke(main, ["batch", path, *OPTIONS, "--out", out]).exit_code == 0
+    again = CliRunner().invoke(main, ["batch", path, *OPTIONS, "--out", out, "--spikes", "keep"])
+    assert again.exit_code == 2
+    assert "spikes 'warn' there, 'keep' now" in again.output
+    assert again.output.strip().count("\n") == 0

@@ -61,13 +61,66 @@ def test_the_rule_in_the_library(value: float) -> None:
         fleet.fleet_map(run, value)  # type: ignore[arg-type]
 
 
-@pytest.mark.parametrize("vehicle", [["--model", "quarter"], ["--vehicle", "vbi2d-2a3"]])
-def test_an_implausible_payload_names_the_option(vehicle: list[str], road: str) -> None:
-    """A payload factor that makes an implausible vehicle is the option's fault: the one
-    line names --payload-factor, not only a mass field the user never wrote."""
-    result = CliRunner().invoke(main, ["damage", road, "--speed", "80", *vehicle,
-                                       "--payload-factor", "1000"])
+def test_an_implausible_payload_names_the_option() -> None:
+    """A payload factor within its range that still makes an implausible vehicle (a heavy
+    body times 10) is the option's fault: the error names --payload-factor and the mass."""
+    from pitchroll.damage import loaded_vehicle
+    from pitchroll.vehicle import preset
+
+    heavy = preset("seed-truck-axle").with_values(sprung_mass=9e5)
+    with pytest.raises(OptionError, match=r"--payload-factor 10: .*sprung_mass"):
+        loaded_vehicle(heavy, 10.0)
+
+
+@pytest.mark.parametrize("vehicle", [["--model", "bicycle"], ["--vehicle", "vbi2d-2a3"]])
+@pytest.mark.parametrize(("extra", "needle"), [
+    (["--payload-factor", "11"], "(0, 10]"),
+    (["--payload-factor", "100"], "(0, 10]"),
+    (["--payload-factor", "3", "--payload-fraction", "0"], "do nothing"),
+])
+def test_damage_takes_the_fleet_files_payload_rule(vehicle: list[str], extra: list[str],
+                                                   needle: str, road: str) -> None:
+    """damage refuses what a fleet file refuses: F beyond 10, and an overload of no payload
+    (phi = 0 with F != 1, which printed the legal numbers under an overload's name)."""
+    result = CliRunner().invoke(main, ["damage", road, "--speed", "80", *vehicle, *extra])
     assert result.exit_code == 2
-    lines = [ln for ln in result.output.splitlines() if ln.startswith("pitchroll: error")]
-    assert len(lines) == 1 and "--payload-factor 1000" in lines[0]
-    assert "mass" in lines[0]
+    assert result.output.strip().count("\n") == 0 and needle in result.output
+    assert "--payload-factor" in result.output
+
+
+@pytest.mark.parametrize(("payload", "fraction", "refused"), [
+    (11.0, 0.6, True), (10.0, 0.6, False), (3.0, 0.0, True), (1.0, 0.0, False)])
+def test_the_fleet_file_and_damage_share_one_payload_rule(
+        payload: float, fraction: float, refused: bool, tmp_path: Path) -> None:
+    from pitchroll.damage import payload_problem
+    from pitchroll.errors import PitchrollError
+
+    fleet_file = tmp_path / "f.toml"
+    fleet_file.write_text(f"""\
+[fleet]
+name = "one"
+
+[[fleet.vehicle]]
+name = "pitch"
+vehicle = "seed-truck-axle"
+model = "bicycle"
+spacing = 5.0
+share = 1.0
+payload = [{payload}]
+payload_fraction = {fraction}
+speed_kmh = [80.0]
+""")
+    assert (payload_problem(payload, fraction) is not None) == refused
+    if refused:
+        with pytest.raises(PitchrollError):
+            fleet.load_fleet(fleet_file)
+    else:
+        fleet.load_fleet(fleet_file)
+
+
+def test_a_payload_body_name_is_shown_whole(road: str) -> None:
+    result = CliRunner().invoke(main, ["damage", road, "--speed", "80", "--vehicle",
+                                       "vbi2d-2a3", "--payload-factor", "1.2",
+                                       "--payload-body", "a\nb"])
+    assert result.exit_code == 2
+    assert result.output.strip().count("\n") == 0 and "'a\\nb'" in result.output

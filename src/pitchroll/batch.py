@@ -112,9 +112,9 @@ RESULT_UNITS = {
     "footprint_m": "m", "bandwidth_hz": "Hz", "band_limited": "-",
 }
 ERROR_COLUMNS = ("profile", "error")
-#: The spike rules a batch takes (``--spikes``), and those that give the same numbers.
+#: The spike rules a batch takes (``--spikes``). A resume must use the rule of the folder:
+#: ``warn`` and ``keep`` give the same numbers but not the same ``warnings`` column.
 SPIKE_RULES = ("warn", "keep", "remove")
-_SAME_NUMBERS = {"warn", "keep"}
 RUN_FILE = "run.json"
 PARTS_DIR = "parts"
 _FORMAT = "pitchroll-batch"
@@ -258,8 +258,6 @@ class BatchParameters:
         for key, default in (("units", None), ("crg_offsets_m", None), ("spikes", "keep"),
                              ("envelope_m", None), ("start_m", None), ("end_m", None),
                              ("solver", "spectral")):
-            if key == "spikes" and {mine[key], recorded.get(key, default)} <= _SAME_NUMBERS:
-                continue
             if mine[key] != recorded.get(key, default):  # older run.json: the defaults
                 out.append(f"{key} {recorded.get(key, default)!r} there, {mine[key]!r} now")
         for key, unit, scale in (("speed_m_s", "km/h", 3.6), ("spacing_m", "m", 1.0)):

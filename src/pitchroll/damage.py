@@ -1084,11 +1084,32 @@ def combined_beta(
     )
 
 
-def _check_payload(payload_factor: float, payload_fraction: float) -> None:
-    if not (math.isfinite(payload_factor) and payload_factor > 0):
-        raise OptionError(f"payload factor must be a number > 0, got {payload_factor!r}")
+#: Largest payload factor F [-]: ten times the legal payload is past any overload a
+#: pavement engineer studies (permits run to about 2-3x), and keeps the loaded masses
+#: inside the vehicles' plausible ranges. The fleet file takes the same range.
+MAX_PAYLOAD_FACTOR = 10.0
+
+
+def payload_problem(payload_factor: float, payload_fraction: float) -> str | None:
+    """What is wrong with a payload factor F and payload fraction phi (None if nothing):
+    F in (0, :data:`MAX_PAYLOAD_FACTOR`], phi in [0, 1), and phi = 0 (no payload) only with
+    F = 1 (any other F would change nothing while claiming an overload). One rule for
+    ``damage`` and the fleet file."""
+    if not (math.isfinite(payload_factor) and 0 < payload_factor <= MAX_PAYLOAD_FACTOR):
+        return (f"payload factor must be a number in (0, {MAX_PAYLOAD_FACTOR:g}], "
+                f"got {payload_factor!r}")
     if not (math.isfinite(payload_fraction) and 0 <= payload_fraction < 1):
-        raise OptionError(f"payload fraction must lie in [0, 1), got {payload_fraction!r}")
+        return f"payload fraction must lie in [0, 1), got {payload_fraction!r}"
+    if payload_fraction == 0 and payload_factor != 1:
+        return (f"payload fraction 0 (no payload) makes the payload factor "
+                f"{payload_factor:g} do nothing; give a payload fraction > 0 or factor 1")
+    return None
+
+
+def _check_payload(payload_factor: float, payload_fraction: float) -> None:
+    problem = payload_problem(payload_factor, payload_fraction)
+    if problem:
+        raise OptionError(problem)
 
 
 def loaded_vehicle(
@@ -1149,7 +1170,7 @@ def payload_body_index(vehicle: Any, body: str | None = None) -> int:
         return max(range(len(bodies)), key=lambda i: (bodies[i].mass, -i))
     names = [b.name for b in bodies]
     if body not in names:
-        raise OptionError(f"payload body '{body}' is not a body of the vehicle "
+        raise OptionError(f"payload body {body!r} is not a body of the vehicle "
                           f"'{vehicle.name}'; bodies: {', '.join(names)}")
     return names.index(body)
 

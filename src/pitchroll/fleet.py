@@ -107,7 +107,13 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, ValidationError, field_validator, model_validator
 
-from pitchroll.damage import DEFAULT_EXPONENT, DEFAULT_PAYLOAD_FRACTION, STANDARD_AXLE_N
+from pitchroll.damage import (
+    DEFAULT_EXPONENT,
+    DEFAULT_PAYLOAD_FRACTION,
+    MAX_PAYLOAD_FACTOR,
+    STANDARD_AXLE_N,
+    payload_problem,
+)
 from pitchroll.errors import OptionError, PitchrollError, VehicleError
 from pitchroll.filecheck import read_toml
 from pitchroll.limits import MAX_SPEED_KMH, MIN_SPEED_KMH, spacing_problem, speed_problem
@@ -224,8 +230,10 @@ class _Entry(BaseModel):
     @field_validator("payload")
     @classmethod
     def _payloads(cls, value: tuple[float, ...]) -> tuple[float, ...]:
-        if not value or any(not (math.isfinite(v) and 0 < v <= 10) for v in value):
-            raise ValueError("must be one or more payload factors in (0, 10]")
+        if not value or any(not (math.isfinite(v) and 0 < v <= MAX_PAYLOAD_FACTOR)
+                            for v in value):  # damage's range (damage.payload_problem)
+            raise ValueError(f"must be one or more payload factors in "
+                             f"(0, {MAX_PAYLOAD_FACTOR:g}]")
         return value
 
     @field_validator("speed_kmh")
@@ -295,7 +303,8 @@ class _Entry(BaseModel):
                     f"[{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h; use a smaller standard "
                     "deviation or fewer speed_points"
                 )
-        if self.payload_fraction == 0 and any(p != 1 for p in self.payload):
+        # the rule damage --payload-factor/--payload-fraction follows (damage.payload_problem)
+        if any(payload_problem(p, self.payload_fraction) for p in self.payload):
             raise ValueError(
                 f"payload_fraction: 0 (no payload) makes the payload factors "
                 f"{list(self.payload)} do nothing; give payload_fraction > 0 or payload = 1"

@@ -46,7 +46,7 @@ def _check_plot_path(path: str) -> None:
 @vehicle_model_options
 @click.option(
     "--exponent", type=NUMBER, default=4.0, show_default=True,
-    help="Damage exponent n [-], > 0 (4: AASHO fourth-power law).",
+    help="Damage exponent n [-], in (0, 20] (4: AASHO fourth-power law).",
 )
 @click.option(
     "--payload-factor", type=NUMBER, default=1.0, show_default=True,
@@ -117,9 +117,11 @@ def command(
     from pitchroll.damage import check_exponent
 
     check_exponent(exponent, "option --exponent")
-    _positive(payload_factor, "--payload-factor", "a number")
-    if not (math.isfinite(payload_fraction) and 0 <= payload_fraction < 1):
-        raise OptionError(f"option --payload-fraction must lie in [0, 1), got {payload_fraction!r}")
+    from pitchroll.damage import payload_problem
+
+    problem = payload_problem(payload_factor, payload_fraction)
+    if problem:  # the rule of the fleet file's payloads too
+        raise OptionError(f"options --payload-factor/--payload-fraction: {problem}")
     from pitchroll.commands.vehicle_analyze import wants_whole_vehicle
 
     whole = wants_whole_vehicle(model, vehicle_spec)

@@ -46,7 +46,7 @@ def test_no_maps_keeps_the_tables_and_writes_no_map(network: Path, tmp_path: Pat
     without, with_maps = tmp_path / "without", tmp_path / "with"
     result = _batch(network, without, "--no-maps")
     assert result.exit_code == 0, result.output
-    assert "no section maps (--no-maps)" in result.output
+    assert "no new section maps (--no-maps)" in result.output
     assert not (without / "maps").exists()
     result = _batch(network, with_maps)
     assert result.exit_code == 0, result.output

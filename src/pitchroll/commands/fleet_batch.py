@@ -91,7 +91,7 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
             f"{params.exponent:g}, boundary {boundary}; fleet.csv per section, "
             "worst_stretches.csv ranked, "
             + (f"each section's map in {fleet_batch.MAPS_DIR}/" if params.maps
-               else "no section maps (--no-maps)"),
+               else "no new section maps (--no-maps)"),
             err=True,
         )
         worst = _worst(summary.outdir)

@@ -79,3 +79,26 @@ def test_a_resume_keeps_the_folders_spike_rule(tmp_path: Path) -> None:
     assert again.exit_code == 2
     assert "spikes 'warn' there, 'keep' now" in again.output
     assert again.output.strip().count("\n") == 0
+
+
+@pytest.mark.parametrize("spikes", ["warn", "remove"])
+def test_fleet_summary_holds_the_lines_fleet_prints(spikes: str, tmp_path: Path) -> None:
+    """summary.json's warnings are the lines `pitchroll fleet` prints for the road (the
+    spike line, the fleet's one lift-off line), and batch --fleet's row has the same."""
+    from pitchroll import fleet
+
+    path = str(real_file("michalsorel-iri", "profile_1.txt"))
+    example = str(fleet.example_fleet_path().with_name("example-pitch.toml"))
+    out = tmp_path / "fl"
+    result = CliRunner().invoke(main, ["fleet", path, "--fleet", example, "--out", str(out),
+                                       "--spikes", spikes])
+    assert result.exit_code == 0, result.output
+    printed = _warning_lines(result.stderr)
+    assert any("spike" in line for line in printed)
+    assert json.loads((out / "summary.json").read_text())["warnings"] == printed
+    folder = tmp_path / "b"
+    result = CliRunner().invoke(main, ["batch", path, "--fleet", example, "--out", str(folder),
+                                       "--spikes", spikes])
+    assert result.exit_code == 0, result.output
+    row = pd.read_csv(folder / "fleet.csv", keep_default_na=False)["warnings"].tolist()
+    assert row == ["; ".join(printed)]

@@ -1782,10 +1782,48 @@ def road_map(path: str | Path, fleet: Fleet, *, exponent: float = DEFAULT_EXPONE
     """
     from pitchroll.io import read_conditioned
 
-    road = read_conditioned(path, **(reading or {}))
-    run = run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_m, workers=workers)
-    fmap = fleet_map(run, exponent)
-    return road, fmap, summary(fmap, run)
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        road = read_conditioned(path, **(reading or {}))
+    _say_again(said)
+    fmap, info = map_road(road, fleet, exponent=exponent, boundary=boundary,
+                          footprint_m=footprint_m, workers=workers,
+                          read_warnings=[str(w.message) for w in said])
+    return road, fmap, info
+
+
+def map_road(road: RoadProfile, fleet: Fleet, *, exponent: float = DEFAULT_EXPONENT,
+             boundary: str = "closed", footprint_m: float | None = None,
+             workers: int | None = None, read_warnings: Sequence[str] = ()
+             ) -> tuple[FleetMap, dict[str, Any]]:
+    """Map the fleet on a road already read: :func:`run_fleet`, :func:`fleet_map` and
+    :func:`summary`, whose ``warnings`` are the lines ``pitchroll fleet`` prints for the road
+    (`read_warnings`, what reading it said, then what mapping it says; each is warned of
+    as it is said). The one place both ``pitchroll fleet`` and ``batch --fleet`` take
+    their warnings from.
+
+    Returns
+    -------
+    fmap : FleetMap
+    info : dict
+        :func:`summary`, with the cases, the fleet and the warnings.
+    """
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        run = run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_m,
+                        workers=workers)
+        fmap = fleet_map(run, exponent)
+    _say_again(said)
+    info = summary(fmap, run)
+    lines = [*read_warnings, *(str(w.message) for w in said)]
+    info["warnings"] = list(dict.fromkeys(" ".join(line.split()) for line in lines))
+    return fmap, info
+
+
+def _say_again(said: Sequence[warnings.WarningMessage]) -> None:
+    """Warn again of what a ``catch_warnings(record=True)`` block recorded, as it was."""
+    for w in said:
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
 
 
 def road_summary(path: str | Path, fleet: Fleet, *, exponent: float = DEFAULT_EXPONENT,
@@ -1915,15 +1953,13 @@ def report_section(roads: Sequence[tuple[str, RoadProfile]], fleet: Fleet, folde
     notes: list[str] = []
     for name, profile in roads:
         try:
-            with warnings.catch_warnings(record=True) as said:
+            with warnings.catch_warnings(record=True):  # into the notes, as the summary has
                 warnings.simplefilter("always")
-                run = run_fleet(profile, fleet, boundary=boundary)
-            notes.extend(f"{name}: {w.message}" for w in said)
+                fmap, info = map_road(profile, fleet, exponent=exponent, boundary=boundary)
+            notes.extend(f"{name}: {line}" for line in info["warnings"])
         except PitchrollError as exc:
             notes.append(f"{name}: no fleet map: {str(exc).splitlines()[0]}")
             continue
-        fmap = fleet_map(run, exponent)
-        info = summary(fmap, run)
         write_csv(fmap.table(), out / f"fleet_map_{name}.csv")
         hotspot_table(fmap).to_csv(out / f"fleet_hotspots_{name}.csv", index=False,
                                    float_format="%.10g")

@@ -273,13 +273,13 @@ def section_map(path: str | Path, params: FleetBatchParameters) -> tuple[dict[st
     """
     from pitchroll.fleet import road_map
 
-    with warnings.catch_warnings(record=True) as said:  # recorded in the row instead
-        warnings.simplefilter("always")
+    with warnings.catch_warnings():  # recorded in the row (the summary's lines) instead
+        warnings.simplefilter("ignore")
         road, fmap, info = road_map(path, params.fleet, exponent=params.exponent,
                                     boundary=params.boundary, footprint_m=params.footprint_m,
                                     reading=params.reading, workers=_threads())
     info["all_hotspots"] = list(fmap.hotspots)
-    row = _row(path, info, [str(w.message) for w in said])
+    row = _row(path, info, info["warnings"])
     row["map"] = map_folder(path) if params.maps else None
     info.pop("all_hotspots")
     return row, (fmap, info, road)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -86,7 +87,14 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
 
     check_outputs(folders=[("--out", out)], inputs=[*profiles, fleet_path])
     fleet = fl.load_fleet(fleet_path)
-    roads = [read_profile_file(p, units) for p in profiles]  # all read before any solving
+    roads, said = [], []
+    for p in profiles:  # all read before any solving; what reading said goes in the summary
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            roads.append(read_profile_file(p, units))
+        for w in caught:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        said.append([str(w.message) for w in caught])
     footprint = footprint_from_context()
     folders = _folders(out, profiles, subfolders=scheduler is not None)
     if scheduler is not None:
@@ -95,14 +103,12 @@ def command(profiles: tuple[str, ...], fleet_path: str, out_dir: str, exponent: 
                  reading={"units": units, **profile_reading()}, workers=workers)
         return
     results = []
-    for road in roads:  # everything computed before anything is written
-        run = fl.run_fleet(road, fleet, boundary=boundary, footprint_m=footprint,
-                           workers=workers)
-        fmap = fl.fleet_map(run, exponent)
-        info = fl.summary(fmap, run)
+    for road, read_warnings in zip(roads, said, strict=True):  # all computed before writing
+        fmap, info = fl.map_road(road, fleet, exponent=exponent, boundary=boundary,
+                                 footprint_m=footprint, workers=workers,
+                                 read_warnings=read_warnings)
         fl.check_finite(fmap, info)  # every road's map finite before any file is written
         results.append((road, fmap, info))
-        del run
     if len(folders) > 1:
         out.mkdir(exist_ok=True)
     summaries = []

@@ -76,6 +76,11 @@ def test_analyze_and_report_give_the_same_dlc_on_a_course(tmp_path: Path) -> Non
     assert list(rows.contact) == ["wheel"]
     assert rows.dlc.iloc[0] == pytest.approx(analyzed["dlc"][0], rel=1e-9)
     assert rows.rdf_std_N_per_s.iloc[0] == pytest.approx(analyzed["rdf_std"][0], rel=1e-9)
+    # the columns both tables hold carry one name (the report's bandwidth was bandwidth_Hz)
+    shared = {"dlc", "rdf_std_N_per_s", "static_load_N", "force_std_N", "lift_off_fraction",
+              "footprint_m", "bandwidth_hz", "band_limited"}
+    assert shared <= set(stats.columns) & set(rows.columns), shared - set(stats.columns)
+    assert quarter.bandwidth_hz.iloc[0] == pytest.approx(rows.bandwidth_hz.iloc[0])
 
 
 def test_the_window_leaves_the_flat_ends_out_the_same_way_everywhere(tmp_path: Path) -> None:

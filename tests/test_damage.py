@@ -392,3 +392,19 @@ def test_paper_advice_on_profile_1_bicycle(profile_1) -> None:  # type: ignore[n
                                distribution=d).loaded.factors.dlc.mean()
                for d in dmg.DISTRIBUTIONS}
     assert dlc["concentrated"] < dlc["uniform"] < dlc["split"]
+
+
+def test_lift_off_has_one_definition_with_the_solvers() -> None:
+    """A total load of exactly 0 is a wheel off the road in damage as in every solver
+    (tire.lift_off_fraction: <= 0), and the warning names the contact by its label."""
+    from pitchroll.tire import lift_off_fraction
+
+    ps = 1.0e4
+    force = np.array([[-ps, 0.0, 0.0, ps], [0.0, 0.0, 0.0, 0.0]])  # totals 0, 1, 1, 2
+    shares = dmg.lift_off_fraction(force, [ps, ps])
+    np.testing.assert_array_equal(shares, lift_off_fraction([ps, ps], force))
+    assert shares.tolist() == [0.25, 0.0]
+    result = _result(force, [ps, ps])
+    with pytest.warns(PitchrollWarning, match=rf"<= 0\) at 1 of 2 contacts, worst "
+                                              rf"{result.labels[0]} in 25.00 %"):
+        dmg.damage_factors(result, 2.0)

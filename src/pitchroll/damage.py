@@ -228,9 +228,14 @@ def damage_factor(
 
 
 def lift_off_fraction(force_N: ArrayLike, static_load_N: ArrayLike) -> NDArray[np.float64]:
-    """Fraction of the samples in which the total load is negative (wheel off the road) [-]."""
-    ratio = _load_ratio(force_N, static_load_N)
-    return np.asarray(np.mean(ratio < 0.0, axis=-1), dtype=float)
+    """Fraction of the samples in which the total load is <= 0 (wheel off the road) [-]:
+    :func:`pitchroll.tire.lift_off_fraction`, the one definition every solver uses, with
+    this module's argument order."""
+    from pitchroll.tire import lift_off_fraction as share_off
+
+    _load_ratio(force_N, static_load_N)  # the same checks as the damage factors
+    return share_off(np.atleast_1d(np.asarray(static_load_N, dtype=float)),
+                     np.atleast_2d(np.asarray(force_N, dtype=float)))
 
 
 def _load_ratio(force_N: ArrayLike, static_load_N: ArrayLike) -> NDArray[np.float64]:
@@ -366,9 +371,11 @@ def damage_factors(result: Result, exponent: float = DEFAULT_EXPONENT) -> Damage
     lift = lift_off_fraction(force, result.static_load_N)
     if np.any(lift > 0):
         worst = int(np.argmax(lift))
+        lifted = int(np.count_nonzero(lift > 0))
         warnings.warn(
-            f"{result.source}: wheel lift-off (total load < 0) in {100 * lift[worst]:.2f} % of "
-            f"the samples of contact {worst + 1}; those loads count as 0 in the damage",
+            f"{result.source}: wheel lift-off (total load <= 0) at {lifted} of "
+            f"{lift.size} contacts, worst {result.labels[worst]} in {100 * lift[worst]:.2f} % "
+            "of the samples; those loads count as 0 in the damage",
             PitchrollWarning,
             stacklevel=2,
         )

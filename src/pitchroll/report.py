@@ -611,7 +611,7 @@ def _statistics_frame(roads: list[RoadReport]) -> Any:
                     "rdf_std_N_per_s": float(res.rate_std_N_per_s[i]),
                     "lift_off_fraction": float(lift[i]) if lift is not None else np.nan,
                     "footprint_m": float(res.footprint_m[i]) if res.footprint_m else np.nan,
-                    "bandwidth_Hz": float(res.bandwidth_hz),
+                    "bandwidth_hz": float(res.bandwidth_hz),
                     "band_limited": bool(res.band_limited),
                     "window_start_m": res.window_m[0],
                     "window_end_m": res.window_m[1],
@@ -728,7 +728,7 @@ def _html(
                  _num(row.footprint_m, "g"), _num(row.static_load_N, ".1f"),
                  _num(row.force_std_N, ".1f"), _num(row.dlc, ".4f"),
                  _num(row.rdf_std_N_per_s, ".4g"), _num(row.lift_off_fraction, ".3f"),
-                 _num(row.bandwidth_Hz, ".3g") + ("*" if row.band_limited else "")]
+                 _num(row.bandwidth_hz, ".3g") + ("*" if row.band_limited else "")]
                 for row in linear.itertuples()]
         parts.append(_table(["road", "model", "contact", "boundary", "footprint [m]",
                              *(header(k) for k in ("static_load", "force_std", "dlc", "rdf_std")),

@@ -124,3 +124,19 @@ def test_a_payload_body_name_is_shown_whole(road: str) -> None:
                                        "--payload-body", "a\nb"])
     assert result.exit_code == 2
     assert result.output.strip().count("\n") == 0 and "'a\\nb'" in result.output
+
+
+@pytest.mark.parametrize(("args", "option"), [
+    (["--model", "bicycle", "--payload-fraction", "0.3"], "--payload-fraction"),
+    (["--vehicle", "vbi2d-2a3", "--payload-body", "semitrailer"], "--payload-body"),
+])
+def test_payload_options_that_cannot_change_the_answer_are_refused(
+        args: list[str], option: str, road: str) -> None:
+    """At the legal load (F = 1) the payload's share or body changes nothing (with no
+    --distribution): refused, as every option that cannot change the answer."""
+    result = CliRunner().invoke(main, ["damage", road, "--speed", "80", *args])
+    assert result.exit_code == 2
+    assert result.output.strip().startswith(f"pitchroll: error: {option} cannot change")
+    with_f = CliRunner().invoke(main, ["damage", road, "--speed", "80", *args,
+                                       "--payload-factor", "1.2"])
+    assert with_f.exit_code == 0, with_f.output

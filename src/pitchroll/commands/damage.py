@@ -122,6 +122,18 @@ def command(
     problem = payload_problem(payload_factor, payload_fraction)
     if problem:  # the rule of the fleet file's payloads too
         raise OptionError(f"options --payload-factor/--payload-fraction: {problem}")
+    given = click.get_current_context().get_parameter_source
+    from click.core import ParameterSource
+
+    if payload_factor == 1.0:  # the legal load: options that cannot change the answer
+        for name, option, moot in (("payload_fraction", "--payload-fraction",
+                                    distribution is None),
+                                   ("payload_body", "--payload-body", True)):
+            if moot and given(name) == ParameterSource.COMMANDLINE:
+                raise OptionError(f"{option} cannot change the answer at the legal load "
+                                  "(--payload-factor 1): give --payload-factor F"
+                                  + ("" if name == "payload_body"
+                                     else " or a --distribution"))
     from pitchroll.commands.vehicle_analyze import wants_whole_vehicle
 
     whole = wants_whole_vehicle(model, vehicle_spec)

@@ -364,3 +364,18 @@ def test_report_progress_goes_to_stderr(tmp_path: Path, capsys: pytest.CaptureFi
     captured = capsys.readouterr()
     assert "report" in captured.err and "step" in captured.err and captured.out == ""
     assert any("spike" in n for n in notes)  # the warnings went into the notes, not raised
+
+
+def test_a_sweep_point_holds_what_analyze_reports() -> None:
+    """sweep --json's point carries the same quantities as analyze --json (force_std and
+    static_load too, as the whole-vehicle points already did), with the same values."""
+    code, out, err = run("analyze", COURSE, "--model", "bicycle", "--speed", "10",
+                         "--beta", "0.05", "--json")
+    assert code == 0, err
+    analyzed = json.loads(out)
+    code, out, err = run("sweep", COURSE, "--model", "bicycle", "--speed", "10",
+                         "--beta", "0.05", "--json", "-q")
+    assert code == 0, err
+    point = json.loads(out)["points"][0]
+    for key in ("dlc", "rdf_std", "force_std", "static_load", "lift_off_fraction"):
+        assert point[key] == pytest.approx(analyzed[key], rel=1e-9), key

@@ -220,6 +220,9 @@ class SweepResult:
                     point[n] = values[n]
             point["dlc"] = self.dlc[index].tolist()
             point["rdf_std"] = self.rate_std_N_per_s[index].tolist()
+            point["force_std"] = self.force_std_N[index].tolist()  # as analyze --json
+            point["static_load"] = np.broadcast_to(
+                self.static_load_N, self.force_std_N.shape)[index].tolist()
             point["lead_in_m"] = float(self.lead_in_m[index])
             if self.lift_off_fraction is not None:
                 point["lift_off_fraction"] = self.lift_off_fraction[index].tolist()

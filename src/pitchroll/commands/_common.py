@@ -226,14 +226,21 @@ def resolve_spacing(model: str, spacing_m: float | None) -> float | None:
     return value
 
 
+def _speed_spacing_boundary(func: F) -> F:
+    """``--speed`` (km/h), ``--spacing`` (m) and ``--boundary``, as every model option
+    set takes them."""
+    func = boundary_option(func)
+    func = spacing_option(func)
+    return click.option(
+        "--speed", "speed_kmh", required=True,
+        help=f"Vehicle speed [km/h], {MIN_SPEED_KMH:g}-{MAX_SPEED_KMH:g}.",
+    )(func)
+
+
 def model_options(func: F) -> F:
     """``--model``, ``--speed`` (km/h), ``--spacing`` (m) and ``--boundary``, shared by the
     commands that analyze one vehicle at one speed."""
-    func = boundary_option(func)
-    func = spacing_option(func)
-    func = click.option(
-        "--speed", "speed_kmh", required=True, help="Vehicle speed [km/h], > 0."
-    )(func)
+    func = _speed_spacing_boundary(func)
     return click.option(
         "--model", type=MODEL_CHOICE, required=True, help="axle (roll), bicycle (pitch), quarter."
     )(func)
@@ -246,11 +253,7 @@ VEHICLE_MODEL_CHOICE = click.Choice(["axle", "bicycle", "quarter", "vehicle"])
 def vehicle_model_options(func: F) -> F:
     """:func:`model_options` with ``--model vehicle`` (a whole vehicle) allowed and
     ``--model`` optional: left out, a whole-vehicle file or preset means ``vehicle``."""
-    func = boundary_option(func)
-    func = spacing_option(func)
-    func = click.option(
-        "--speed", "speed_kmh", required=True, help="Vehicle speed [km/h], > 0."
-    )(func)
+    func = _speed_spacing_boundary(func)
     return click.option(
         "--model", type=VEHICLE_MODEL_CHOICE, default=None,
         help="axle (roll), bicycle (pitch), quarter, or vehicle (a whole vehicle: "

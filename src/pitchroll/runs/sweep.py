@@ -23,6 +23,7 @@ from __future__ import annotations
 import itertools
 import math
 import os
+import threading
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -168,16 +169,20 @@ def run_sweep(
     seed = seed_parameters(vehicle, model)
     options: dict[str, Any] = dict(boundary=boundary, lead_in_m=lead_in_m, progress=progress,
                                    check_lift_off=check_lift_off, solver=solver)
+    from pitchroll.base.threads import blas_single
+
     if seed is None:  # any description: the generic assembled solve
         from pitchroll.runs.vehicle_sweep import sweep_description
 
-        return sweep_description(profiles, vehicle, speeds_m_s, grid or {}, **options)
+        with blas_single():  # the sweep's own threads, not BLAS's on top (base.threads)
+            return sweep_description(profiles, vehicle, speeds_m_s, grid or {}, **options)
     vehicle, model, own_spacing = seed
     spacing_m = own_spacing if own_spacing is not None else spacing_m
     grid = dict(grid or {})
     if model == "bicycle" and "spacing_m" not in grid and spacing_m is not None:
         grid["spacing_m"] = [spacing_m]
-    return _seed_sweep(profiles, vehicle, model, speeds_m_s, grid, **options)
+    with blas_single():
+        return _seed_sweep(profiles, vehicle, model, speeds_m_s, grid, **options)
 
 
 def _seed_sweep(
@@ -586,17 +591,18 @@ def _check_band(notes: list[str], st: Any, limits: tuple[float, float], speed: f
 
 def _window_min_share(
     road: Any, forces: NDArray[np.complexfloating[Any, Any]], firsts: NDArray[np.int64],
-    static: NDArray[np.float64],
+    static: NDArray[np.float64], work: NDArray[np.float32] | None = None,
 ) -> NDArray[np.float64]:
     """Share of each set's window with total force <= 0, shape (n_contacts, n_sets)
     (:func:`pitchroll.solvers.realfft.lift_off_shares`: no transform where the spectrum's
-    bound excludes lift-off, single precision elsewhere)."""
+    bound excludes lift-off, single precision elsewhere; `work`, room for the histories)."""
     from pitchroll.solvers.realfft import lift_off_shares
 
     n_contacts, n_sets = forces.shape[:2]
     rows = forces.reshape(n_contacts * n_sets, forces.shape[-1])
     shares = lift_off_shares(rows, road.n_fft, np.tile(np.asarray(firsts), n_contacts),
-                             road.n_data, np.asarray(static, dtype=float).T.reshape(-1))
+                             road.n_data, np.asarray(static, dtype=float).T.reshape(-1),
+                             work=work)
     return shares.reshape(n_contacts, n_sets)
 
 
@@ -614,32 +620,69 @@ def _lift_off_beta(
     firsts: NDArray[np.int64], static: NDArray[np.float64],
 ) -> NDArray[np.float64]:
     """Lift-off share for many betas from the rational form, shape (n_contacts, n_beta)
-    (in single precision, as :func:`_window_min_share`), the spectra built in place, blocks
-    of betas on the machine's cores (:func:`_in_threads`; numpy's transforms and array
-    operations release the interpreter lock): each block the same numbers as alone."""
-    e10, e11, e20, e21, d0, d1 = (c.astype(np.complex64) for c in coeffs)
+    (in single precision, as :func:`_window_min_share`), one beta at a time on the
+    machine's cores (:func:`_in_threads`; numpy's transforms and array operations release
+    the interpreter lock), a few betas per block: each beta the same numbers as alone.
+
+    The spectra ``F_c = (E_c0 - beta E_c1) / (D_0 - beta D_1)`` are built without a
+    complex division (numpy's, Smith's algorithm, costs as much as the transform):
+    ``1 / D = conj(D) / |D|^2`` with ``|D|^2`` a sum of squares, so as accurate (a few
+    units of single-precision rounding) at a third of the cost. The coefficients are first
+    divided, bin by bin, by ``max(|D_0|, |D_1|)`` in double precision (the ratio is
+    unchanged), so that ``|D|^2`` can neither overflow nor underflow in single precision.
+    """
+    scale = np.maximum(np.abs(coeffs[4]), np.abs(coeffs[5]))
+    scale[scale == 0.0] = 1.0
+    inv_scale = 1.0 / scale
+    # float32 views (re, im pairs) of the scaled coefficients: a real beta times a complex
+    # array is a real product of its pairs
+    e10, e11, e20, e21, d0, d1 = (
+        (c * inv_scale).astype(np.complex64).view(np.float32) for c in coeffs
+    )
+    m = scale.size
     out = np.empty((2, betas.size))
-    step = max(1, BLOCK_ELEMENTS // (2 * d0.size))
+    # a few betas per transform call: numpy plans each call's transform anew, which at an
+    # 11-smooth length costs as much as two rows' transforms
+    step = max(1, min(BETAS_PER_CHECK, BLOCK_ELEMENTS // (2 * m)))
+
+    rooms = threading.local()  # each thread's buffers, made once, reused block by block
 
     def block(lo: int) -> None:
-        b = betas[lo : lo + step, None].astype(np.float32)
-        k = b.shape[0]
-        forces = np.empty((2, k, d0.size), dtype=np.complex64)
-        den = np.empty((k, d0.size), dtype=np.complex64)
-        np.multiply(b, d1, out=den)  # 1 / (d0 - beta d1)
-        np.subtract(d0, den, out=den)
-        np.divide(1.0, den, out=den)
-        for c, (e0, e1) in enumerate(((e10, e11), (e20, e21))):
-            np.multiply(b, e1, out=forces[c])  # (e0 - beta e1) / (d0 - beta d1)
-            np.subtract(e0, forces[c], out=forces[c])
-            forces[c] *= den
-        del den
+        k = min(step, betas.size - lo)
+        if not hasattr(rooms, "forces"):
+            rooms.forces = np.empty((2, step, m), dtype=np.complex64)
+            rooms.den = np.empty(m, dtype=np.complex64)
+            rooms.sq = np.empty(2 * m, dtype=np.float32)
+            rooms.q = np.empty(m, dtype=np.float32)
+            rooms.hist = np.empty((2 * step, road.n_fft), dtype=np.float32)
+        forces = rooms.forces[:, :k]
+        den, sq, q = rooms.den, rooms.sq, rooms.q
+        dv = den.view(np.float32)
+        for j in range(k):
+            b = np.float32(betas[lo + j])
+            np.multiply(d1, b, out=dv)  # D = D_0 - beta D_1
+            np.subtract(d0, dv, out=dv)
+            np.multiply(dv, dv, out=sq)
+            np.add(sq[0::2], sq[1::2], out=q)  # |D|^2
+            np.reciprocal(q, out=q)
+            np.conjugate(den, out=den)
+            np.multiply(den, q, out=den)  # 1 / D
+            for c, (e0, e1) in enumerate(((e10, e11), (e20, e21))):
+                row = forces[c, j]
+                fv = row.view(np.float32)
+                np.multiply(e1, b, out=fv)  # (E_c0 - beta E_c1) / D
+                np.subtract(e0, fv, out=fv)
+                np.multiply(row, den, out=row)
         out[:, lo : lo + k] = _window_min_share(
-            road, forces, firsts[lo : lo + k], static[lo : lo + k]
+            road, forces, firsts[lo : lo + k], static[lo : lo + k], rooms.hist
         )
 
     _in_threads(block, list(range(0, betas.size, step)))
     return out
+
+
+#: Betas of one block of the lift-off check (their spectra in one transform call).
+BETAS_PER_CHECK = 4
 
 
 #: Threads of the lift-off check at most (besides the thread computing the statistics).

@@ -170,8 +170,32 @@ def history_bound(spectra: NDArray[np.complexfloating], n: int) -> Array:
     return np.asarray(total / n, dtype=np.float64)
 
 
+#: Bins of the first look at each row's bound in :func:`_rows_to_transform`.
+PREFIX_BINS = 1 << 13
+
+
+def _rows_to_transform(spectra: NDArray[np.complexfloating], n: int,
+                       threshold_N: NDArray[np.float64]) -> NDArray[np.intp]:
+    """Rows whose :func:`history_bound` reaches `threshold_N`: those that need a transform.
+
+    A row whose first :data:`PREFIX_BINS` bins alone (bin 0 left out) reach the threshold
+    reaches it with all its bins, every term of the bound being >= 0: the rest of its bound
+    is not summed. The others get the whole bound. A row that lifts off is then decided, at 2^18
+    samples, after a sixteenth of its bins.
+    """
+    threshold = np.asarray(threshold_N, dtype=np.float64)
+    k = min(PREFIX_BINS, n // 2)
+    prefix = 2.0 * np.sum(np.abs(spectra[:, 1:k]), axis=-1, dtype=np.float64) / n
+    surely = prefix >= threshold
+    rest = np.flatnonzero(~surely)
+    if rest.size:
+        surely[rest] = history_bound(spectra[rest], n) >= threshold[rest]
+    return np.flatnonzero(surely)
+
+
 def lift_off_shares(spectra: NDArray[np.complexfloating], n: int, first: NDArray[np.int64],
-                    stop: int, static_N: NDArray[np.float64]) -> Array:
+                    stop: int, static_N: NDArray[np.float64], *,
+                    work: NDArray[np.float32] | None = None) -> Array:
     """Share of each row's window ``[first, stop)`` in which static load plus the force of
     half spectrum `spectra` is <= 0 (wheel lift-off of a linear answer).
 
@@ -195,6 +219,9 @@ def lift_off_shares(spectra: NDArray[np.complexfloating], n: int, first: NDArray
         End of every window (the measured samples) [samples].
     static_N : ndarray, shape (k,)
         Static load of each row [N].
+    work : ndarray of float32, shape (>= k, n), optional
+        Room for the histories, reused by a caller that checks block after block (a fresh
+        array is zeroed page by page by the kernel each time); one is made if not given.
 
     Returns
     -------
@@ -203,16 +230,22 @@ def lift_off_shares(spectra: NDArray[np.complexfloating], n: int, first: NDArray
     """
     static = np.asarray(static_N, dtype=np.float64)
     out = np.zeros(spectra.shape[0])
-    need = np.flatnonzero(history_bound(spectra, n) >= (1.0 - LIFT_BOUND_MARGIN) * static)
+    need = _rows_to_transform(spectra, n, (1.0 - LIFT_BOUND_MARGIN) * static)
     if need.size == 0:
         return out
     # rows by groups of bounded size: the working set is a few single-precision histories
     step = max(1, (1 << 22) // max(n, 1))
+    if work is not None:
+        step = min(step, work.shape[0])
     limit = -static.astype(np.float32)
     for lo in range(0, need.size, step):
         rows = need[lo : lo + step]
         part = spectra[rows] if rows.size < spectra.shape[0] else spectra
-        hist = np.fft.irfft(part.astype(np.complex64, copy=False), n=n, axis=-1)
+        part = part.astype(np.complex64, copy=False)
+        if work is None:
+            hist = np.fft.irfft(part, n=n, axis=-1)
+        else:
+            hist = np.fft.irfft(part, n=n, axis=-1, out=work[: rows.size])  # type: ignore[arg-type]
         for j, r in enumerate(rows):
             window = hist[j, int(first[r]) : stop]
             if window.size:

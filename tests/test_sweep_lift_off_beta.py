@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from pitchroll.road.synthetic import synthesize
+from pitchroll.runs import sweep_lift
 from pitchroll.runs.sweep import run_sweep
 from pitchroll.solvers.model import reference_response
 from pitchroll.solvers.road_setup import setup
@@ -44,11 +45,24 @@ def double_precision_shares(road, vehicle, model, boundary):
     return np.array(out)
 
 
+@pytest.mark.parametrize("alpha", [0.5, 0.4])
 @pytest.mark.parametrize("boundary", ["closed", "periodic"])
-def test_beta_lift_off_equals_a_double_precision_count(boundary: str) -> None:
+def test_beta_lift_off_equals_a_double_precision_count(
+    boundary: str, alpha: float, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The symmetric axle (alpha 1/2: one transform per beta, the half sum's made once)
+    and an asymmetric one (two per beta)."""
     road = synthesize(3000.0, 0.05, iso_class="E", seed=7, band_cycles_per_m=(0.01, 3.0))
-    vehicle = preset("seed-truck-axle")
+    vehicle = preset("seed-truck-axle").with_values(alpha=alpha)
     assert vehicle.tire_footprint[0] > 0  # the footprint's factor is part of the check
+    calls: list[int] = []
+    real = sweep_lift.beta_independent_sum
+
+    def seen(coeffs):
+        calls.append(real(coeffs))
+        return calls[-1]
+
+    monkeypatch.setattr(sweep_lift, "beta_independent_sum", seen)
     sweep = run_sweep([road], vehicle, "axle", [SPEED], {"beta": BETAS}, boundary=boundary)
     assert sweep.lift_off_fraction is not None
     got = sweep.lift_off_fraction[0, 0]  # (beta, contact)
@@ -56,6 +70,7 @@ def test_beta_lift_off_equals_a_double_precision_count(boundary: str) -> None:
     n = setup(road, vehicle, "axle", SPEED, boundary=boundary).tracks.shape[1]
     assert np.all(want > 1e-3), want  # the case lifts the wheels off at every beta
     assert np.max(np.abs(got - want)) * n <= 3, (got - want) * n
+    assert calls == [alpha == 0.5]  # the path the case means to test
 
 
 def test_a_smooth_road_gives_zero_without_a_transform(monkeypatch: pytest.MonkeyPatch) -> None:

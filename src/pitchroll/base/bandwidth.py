@@ -45,33 +45,62 @@ def wheel_hop_hz(mass: ArrayLike, stiffness: ArrayLike) -> float:
     """
     m = np.asarray(mass, dtype=float)
     k = np.asarray(stiffness, dtype=float)
-    lam = _generalized_eigenvalues(k, m)
-    lam = lam[np.isfinite(lam)].real
-    lam = lam[lam > 0]
-    if lam.size == 0:
-        return float("nan")
-    return float(np.sqrt(lam.max()) / (2.0 * np.pi))
+    return float(wheel_hops_hz(m[None], k[None])[0])
+
+
+def wheel_hops_hz(masses: ArrayLike, stiffnesses: ArrayLike) -> np.ndarray:
+    """:func:`wheel_hop_hz` of each of a stack of systems, in one batched solve.
+
+    Parameters
+    ----------
+    masses, stiffnesses : array_like, shape (s, n, n)
+        Mass and stiffness matrices of s systems.
+
+    Returns
+    -------
+    ndarray, shape (s,)
+        Highest undamped natural frequency of each [Hz] (NaN where none is positive).
+
+    Examples
+    --------
+    Two masses on springs, each a system of its own, against their closed forms:
+
+    >>> k = (2 * np.pi * 10.0) ** 2
+    >>> hops = wheel_hops_hz([[[1.0]], [[4.0]]], [[[k]], [[k]]])
+    >>> [round(float(h), 9) for h in hops]
+    [10.0, 5.0]
+    """
+    m = np.asarray(masses, dtype=float)
+    k = np.asarray(stiffnesses, dtype=float)
+    out = np.full(m.shape[0], np.nan)
+    fine = np.linalg.cond(k) <= 1e12  # K invertible: mu of M v = mu K v, numpy alone
+    if np.any(fine):
+        mu = np.linalg.eigvals(np.linalg.solve(k[fine], m[fine]))
+        size = np.maximum(np.abs(mu).max(axis=-1, keepdims=True), np.finfo(float).tiny)
+        keep = np.abs(mu) > 1e-12 * size  # a singular M: mu = 0, lambda infinite, left out
+        lam = np.where(keep, 1.0 / np.where(keep, mu, 1.0), np.nan).real
+        lam = np.where(lam > 0, lam, np.nan)
+        valid = np.any(np.isfinite(lam), axis=-1)
+        highest = np.full(lam.shape[0], np.nan)
+        highest[valid] = np.nanmax(lam[valid], axis=-1)
+        out[fine] = np.sqrt(highest) / (2.0 * np.pi)
+    for i in np.flatnonzero(~fine):  # a singular K: scipy's QZ, one by one
+        lam = _generalized_eigenvalues(k[i], m[i])
+        lam = lam[np.isfinite(lam)].real
+        lam = lam[lam > 0]
+        if lam.size:
+            out[i] = np.sqrt(lam.max()) / (2.0 * np.pi)
+    return out
 
 
 def _generalized_eigenvalues(k: np.ndarray, m: np.ndarray) -> np.ndarray:
-    """The eigenvalues lambda of ``K v = lambda M v``, those of a singular M left out.
+    """The eigenvalues lambda of ``K v = lambda M v`` of a singular K, by scipy's QZ (an
+    invertible K is :func:`wheel_hops_hz`'s batched solve with numpy alone: a sweep asks
+    this for every parameter set, and scipy.linalg's import costs more than the sweep,
+    issue 21)."""
+    from scipy.linalg import eigvals
 
-    With K invertible (every vehicle: its tires and springs hold each coordinate) they are
-    the reciprocals of the eigenvalues mu of ``K^-1 M`` (``M v = mu K v``), found with numpy
-    alone: a sweep asks this for every parameter set, and scipy.linalg's import costs more
-    than the sweep (issue 21). A singular M (beta = 0) gives mu = 0 (lambda infinite): left
-    out below a relative 1e-12 of the largest |mu|. A singular K falls back to scipy's QZ.
-    """
-    try:
-        if np.linalg.cond(k) > 1e12:
-            raise np.linalg.LinAlgError
-        mu = np.linalg.eigvals(np.linalg.solve(k, m))
-    except np.linalg.LinAlgError:
-        from scipy.linalg import eigvals
-
-        return np.asarray(eigvals(k, m))
-    keep = np.abs(mu) > 1e-12 * max(float(np.abs(mu).max()), np.finfo(float).tiny)
-    return 1.0 / mu[keep]
+    return np.asarray(eigvals(k, m))
 
 
 def is_band_limited(

@@ -23,7 +23,6 @@ from __future__ import annotations
 import itertools
 import math
 import os
-import threading
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -34,6 +33,7 @@ from pitchroll.base.errors import OptionError
 from pitchroll.base.warn import caller_stacklevel
 from pitchroll.road import boundary as bnd
 from pitchroll.road.profile import RoadProfile
+from pitchroll.runs.sweep_lift import beside, lift_off_beta, lift_off_block
 from pitchroll.runs.sweep_result import SweepResult, _progress_bar, lift_off_line
 from pitchroll.solvers import road_setup
 from pitchroll.solvers.model import ModelParameters, beta_rational_coefficients
@@ -317,8 +317,8 @@ def _seed_sweep(
                                     profile, vehicles[idx], model, speed, spacing, boundary,
                                     lead_in_m,
                                 )
-                                check = _beside(_lift_off_beta, road, coeffs, betas, firsts,
-                                                static_sets[idx])
+                                check = beside(lift_off_beta, road, coeffs, betas, firsts,
+                                               static_sets[idx])
                             if boundary in bnd.PERIODIC:
                                 f_std, r_std = _stats_beta(road, coeffs, betas, speed)
                             else:
@@ -347,7 +347,7 @@ def _seed_sweep(
                         out_r[ip, iv, isp, idx] = r_std.T
                         out_lead[ip, iv, isp, idx] = leads
                         if check_lift_off:
-                            out_lift[ip, iv, isp, idx] = _lift_off(
+                            out_lift[ip, iv, isp, idx] = lift_off_block(
                                 road, forces, firsts, static_sets[idx]
                             ).T
                         bar.update(idx.stop - idx.start)
@@ -570,10 +570,10 @@ def _nonlinear_points(
 def _band_limits(vehicles: Sequence[Vehicle], model: str) -> tuple[float, float]:
     """The highest wheel hop of the grid [Hz] (its first 1000 sets) and its shortest tire
     footprint [m], for :func:`_check_band` (the same for every profile and speed)."""
-    from pitchroll.solvers.model import wheel_hop_hz
+    from pitchroll.solvers.model import wheel_hops_hz
 
-    hops = {wheel_hop_hz(v, model) for v in vehicles[:1000]}
-    return max(hops), min(min(v.tire_footprint) for v in vehicles)
+    hops = wheel_hops_hz(vehicles[:1000], model)
+    return float(np.nanmax(hops)), min(min(v.tire_footprint) for v in vehicles)
 
 
 def _check_band(notes: list[str], st: Any, limits: tuple[float, float], speed: float) -> None:
@@ -587,151 +587,6 @@ def _check_band(notes: list[str], st: Any, limits: tuple[float, float], speed: f
     band = speed / (2.0 * st.dx_m)
     if bw.is_band_limited(band, hop, st.dx_m, shortest):
         notes.append(emit(bw.message(st.source, st.dx_m, speed, band, hop)))
-
-
-def _window_min_share(
-    road: Any, forces: NDArray[np.complexfloating[Any, Any]], firsts: NDArray[np.int64],
-    static: NDArray[np.float64], work: NDArray[np.float32] | None = None,
-) -> NDArray[np.float64]:
-    """Share of each set's window with total force <= 0, shape (n_contacts, n_sets)
-    (:func:`pitchroll.solvers.realfft.lift_off_shares`: no transform where the spectrum's
-    bound excludes lift-off, single precision elsewhere; `work`, room for the histories)."""
-    from pitchroll.solvers.realfft import lift_off_shares
-
-    n_contacts, n_sets = forces.shape[:2]
-    rows = forces.reshape(n_contacts * n_sets, forces.shape[-1])
-    shares = lift_off_shares(rows, road.n_fft, np.tile(np.asarray(firsts), n_contacts),
-                             road.n_data, np.asarray(static, dtype=float).T.reshape(-1),
-                             work=work)
-    return shares.reshape(n_contacts, n_sets)
-
-
-def _lift_off(
-    road: Any, forces: NDArray[np.complex128], firsts: NDArray[np.int64],
-    static: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """Lift-off share of a block of sets, shape (n_contacts, n_sets)."""
-    forces = np.broadcast_to(forces, (forces.shape[0], len(firsts), forces.shape[-1]))
-    return _window_min_share(road, np.ascontiguousarray(forces), firsts, static)
-
-
-def _lift_off_beta(
-    road: Any, coeffs: tuple[NDArray[np.complex128], ...], betas: NDArray[np.float64],
-    firsts: NDArray[np.int64], static: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """Lift-off share for many betas from the rational form, shape (n_contacts, n_beta)
-    (in single precision, as :func:`_window_min_share`), one beta at a time on the
-    machine's cores (:func:`_in_threads`; numpy's transforms and array operations release
-    the interpreter lock), a few betas per block: each beta the same numbers as alone.
-
-    The spectra ``F_c = (E_c0 - beta E_c1) / (D_0 - beta D_1)`` are built without a
-    complex division (numpy's, Smith's algorithm, costs as much as the transform):
-    ``1 / D = conj(D) / |D|^2`` with ``|D|^2`` a sum of squares, so as accurate (a few
-    units of single-precision rounding) at a third of the cost. The coefficients are first
-    divided, bin by bin, by ``max(|D_0|, |D_1|)`` in double precision (the ratio is
-    unchanged), so that ``|D|^2`` can neither overflow nor underflow in single precision.
-    """
-    scale = np.maximum(np.abs(coeffs[4]), np.abs(coeffs[5]))
-    scale[scale == 0.0] = 1.0
-    inv_scale = 1.0 / scale
-    # float32 views (re, im pairs) of the scaled coefficients: a real beta times a complex
-    # array is a real product of its pairs
-    e10, e11, e20, e21, d0, d1 = (
-        (c * inv_scale).astype(np.complex64).view(np.float32) for c in coeffs
-    )
-    m = scale.size
-    out = np.empty((2, betas.size))
-    # a few betas per transform call: numpy plans each call's transform anew, which at an
-    # 11-smooth length costs as much as two rows' transforms
-    step = max(1, min(BETAS_PER_CHECK, BLOCK_ELEMENTS // (2 * m)))
-
-    rooms = threading.local()  # each thread's buffers, made once, reused block by block
-
-    def block(lo: int) -> None:
-        k = min(step, betas.size - lo)
-        if not hasattr(rooms, "forces"):
-            rooms.forces = np.empty((2, step, m), dtype=np.complex64)
-            rooms.den = np.empty(m, dtype=np.complex64)
-            rooms.sq = np.empty(2 * m, dtype=np.float32)
-            rooms.q = np.empty(m, dtype=np.float32)
-            rooms.hist = np.empty((2 * step, road.n_fft), dtype=np.float32)
-        forces = rooms.forces[:, :k]
-        den, sq, q = rooms.den, rooms.sq, rooms.q
-        dv = den.view(np.float32)
-        for j in range(k):
-            b = np.float32(betas[lo + j])
-            np.multiply(d1, b, out=dv)  # D = D_0 - beta D_1
-            np.subtract(d0, dv, out=dv)
-            np.multiply(dv, dv, out=sq)
-            np.add(sq[0::2], sq[1::2], out=q)  # |D|^2
-            np.reciprocal(q, out=q)
-            np.conjugate(den, out=den)
-            np.multiply(den, q, out=den)  # 1 / D
-            for c, (e0, e1) in enumerate(((e10, e11), (e20, e21))):
-                row = forces[c, j]
-                fv = row.view(np.float32)
-                np.multiply(e1, b, out=fv)  # (E_c0 - beta E_c1) / D
-                np.subtract(e0, fv, out=fv)
-                np.multiply(row, den, out=row)
-        out[:, lo : lo + k] = _window_min_share(
-            road, forces, firsts[lo : lo + k], static[lo : lo + k], rooms.hist
-        )
-
-    _in_threads(block, list(range(0, betas.size, step)))
-    return out
-
-
-#: Betas of one block of the lift-off check (their spectra in one transform call).
-BETAS_PER_CHECK = 4
-
-
-#: Threads of the lift-off check at most (besides the thread computing the statistics).
-CHECK_THREADS = 4
-
-
-def _in_threads(func: Any, items: Sequence[Any]) -> None:
-    """``func(item)`` for every item, on up to :data:`CHECK_THREADS` threads (no more than
-    the cores); in order, here, with one core or one item."""
-    workers = min(os.cpu_count() or 1, len(items), CHECK_THREADS)
-    if workers <= 1:
-        for item in items:
-            func(item)
-        return
-    from concurrent.futures import ThreadPoolExecutor
-
-    with ThreadPoolExecutor(workers) as pool:
-        for done in [pool.submit(func, item) for item in items]:
-            done.result()  # an error of any block raised here
-
-
-class _Done:
-    """A computation already made, with the :meth:`concurrent.futures.Future.result` face."""
-
-    def __init__(self, value: Any) -> None:
-        self.value = value
-
-    def result(self) -> Any:
-        return self.value
-
-
-def _beside(func: Any, *args: Any) -> Any:
-    """``func(*args)`` started in a thread of its own (with more than one core), to run
-    beside the caller's work; ``.result()`` waits for it. One core: computed here, now."""
-    if (os.cpu_count() or 1) <= 1:
-        return _Done(func(*args))
-    import threading
-    from concurrent.futures import Future
-
-    future: Future[Any] = Future()
-
-    def run() -> None:
-        try:
-            future.set_result(func(*args))
-        except BaseException as exc:  # handed to the caller by result()
-            future.set_exception(exc)
-
-    threading.Thread(target=run, name="pitchroll-lift-off", daemon=True).start()
-    return future
 
 
 def range_values(text: str, option: str) -> list[float]:

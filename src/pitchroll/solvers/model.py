@@ -37,6 +37,7 @@ here (the matrix stays regular); only the time-domain solver needs beta > 0.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -346,15 +347,36 @@ def wheel_hop_hz(vehicle: Vehicle, model: str) -> float:
     >>> bool(np.isclose(wheel_hop_hz(car, "quarter"), np.sqrt(w2) / (2 * np.pi), rtol=1e-9))
     True
     """
-    from pitchroll.base.bandwidth import wheel_hop_hz as highest
+    return float(wheel_hops_hz([vehicle], model)[0])
+
+
+def wheel_hops_hz(vehicles: Sequence[Vehicle], model: str) -> NDArray[np.float64]:
+    """:func:`wheel_hop_hz` of each vehicle, in one batched eigenvalue solve
+    (:func:`pitchroll.base.bandwidth.wheel_hops_hz`): a sweep's grid at once.
+
+    Examples
+    --------
+    The same numbers as one by one:
+
+    >>> from pitchroll.vehicles.two_contact import preset
+    >>> axle = preset("seed-truck-axle")
+    >>> grid = [axle.with_values(beta=b) for b in (0.0, 0.1, 0.3)]
+    >>> bool(np.allclose(wheel_hops_hz(grid, "axle"),
+    ...                  [wheel_hop_hz(v, "axle") for v in grid], rtol=1e-12))
+    True
+    """
+    from pitchroll.base.bandwidth import wheel_hops_hz as highest
 
     if model == "quarter":
-        ms = (1.0 - vehicle.alpha) * vehicle.sprung_mass
-        k1, k2 = vehicle.suspension_stiffness[0], vehicle.tire_stiffness[0]
-        return highest(np.diag([vehicle.unsprung_mass[0], ms]),
-                       np.array([[k1 + k2, -k1], [-k1, k1]]))
-    mat = matrices(vehicle)
-    return highest(mat["M"], mat["K"])
+        masses, stiffnesses = [], []
+        for v in vehicles:
+            ms = (1.0 - v.alpha) * v.sprung_mass
+            k1, k2 = v.suspension_stiffness[0], v.tire_stiffness[0]
+            masses.append(np.diag([v.unsprung_mass[0], ms]))
+            stiffnesses.append(np.array([[k1 + k2, -k1], [-k1, k1]]))
+        return highest(np.array(masses), np.array(stiffnesses))
+    mats = [matrices(v) for v in vehicles]
+    return highest(np.array([m["M"] for m in mats]), np.array([m["K"] for m in mats]))
 
 
 def beta_rational_coefficients(

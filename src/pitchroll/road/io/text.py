@@ -343,7 +343,7 @@ def _fast_table(
 
     names = [f"c{i}" for i in range(ncol)]
     read_options = pacsv.ReadOptions(column_names=names, block_size=PYARROW_BLOCK_BYTES,
-                                     use_threads=False)
+                                     use_threads=True)
     sep = "," if delimiter is None or decimal_comma else delimiter
     parse_options = pacsv.ParseOptions(delimiter=sep, quote_char=False, escape_char=False,
                                        newlines_in_values=False, ignore_empty_lines=True)

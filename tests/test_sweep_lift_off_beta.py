@@ -97,7 +97,7 @@ def test_a_smooth_road_gives_zero_without_a_transform(monkeypatch: pytest.Monkey
 def test_the_prefix_decides_as_the_whole_bound() -> None:
     """The bound's first look only shortens the sum: the same rows need a transform as with
     the whole bound, above and below the threshold."""
-    from pitchroll.solvers.realfft import _rows_to_transform, history_bound
+    from pitchroll.solvers.realfft import history_bound, rows_to_transform
 
     rng = np.random.default_rng(5)
     n = 1 << 16
@@ -106,7 +106,7 @@ def test_the_prefix_decides_as_the_whole_bound() -> None:
     spectra *= np.exp(-np.arange(n // 2 + 1) / 3000.0)  # most magnitude at low bins
     bound = history_bound(spectra, n)
     threshold = bound * np.linspace(0.5, 1.5, 40)  # half the rows above, half below
-    np.testing.assert_array_equal(_rows_to_transform(spectra, n, threshold),
+    np.testing.assert_array_equal(rows_to_transform(spectra, n, threshold),
                                   np.flatnonzero(bound >= threshold))
 
 

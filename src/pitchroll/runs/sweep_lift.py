@@ -114,7 +114,7 @@ def lift_off_beta(
     made once, and ``d`` that of ``(F_1 - F_2) / 2``, one transform per beta instead of
     two; the spectra ``F_1, F_2`` are still formed, for the bound that skips a transform.
     """
-    from pitchroll.solvers.realfft import LIFT_BOUND_MARGIN, _rows_to_transform
+    from pitchroll.solvers.realfft import LIFT_BOUND_MARGIN, PREFIX_BINS, decided_rows
 
     scale = np.maximum(np.abs(coeffs[4]), np.abs(coeffs[5]))
     scale[scale == 0.0] = 1.0
@@ -179,10 +179,19 @@ def lift_off_beta(
                 road, forces, firsts[lo : lo + k], static[lo : lo + k], rooms.hist
             )
             return
-        # forces[1]: the half differences; each contact's spectrum for its bound
+        # forces[1]: the half differences; each contact's spectrum for its bound, formed
+        # on its first bins, and whole in a buffer only where those do not decide
         limit = (1.0 - LIFT_BOUND_MARGIN) * static[lo : lo + k]
-        need = [set(_rows_to_transform(half_sum[0] + forces[1], n_fft, limit[:, 0]).tolist()),
-                set(_rows_to_transform(half_sum[0] - forces[1], n_fft, limit[:, 1]).tolist())]
+        head = min(PREFIX_BINS, n_fft // 2)
+        if not hasattr(rooms, "row"):
+            rooms.row = np.empty(m, dtype=np.complex64)
+        need = []
+        for c, combine in ((0, np.add), (1, np.subtract)):
+            def whole(r: int, combine: Any = combine) -> NDArray[np.complex64]:
+                return combine(half_sum[0, 0], forces[1, r], out=rooms.row)
+
+            firsts_bins = combine(half_sum[0, :, :head], forces[1, :, :head])
+            need.append(set(decided_rows(firsts_bins, whole, n_fft, limit[:, c]).tolist()))
         rows = sorted(need[0] | need[1])
         if not rows:
             return

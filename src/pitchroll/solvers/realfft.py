@@ -24,6 +24,8 @@ results equal ``numpy.fft.rfft`` / ``irfft`` to rounding (tests/test_realfft.py)
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -170,26 +172,33 @@ def history_bound(spectra: NDArray[np.complexfloating], n: int) -> Array:
     return np.asarray(total / n, dtype=np.float64)
 
 
-#: Bins of the first look at each row's bound in :func:`_rows_to_transform`.
+#: Bins of the first look at each row's bound in :func:`rows_to_transform`.
 PREFIX_BINS = 1 << 13
 
 
-def _rows_to_transform(spectra: NDArray[np.complexfloating], n: int,
-                       threshold_N: NDArray[np.float64]) -> NDArray[np.intp]:
+def rows_to_transform(spectra: NDArray[np.complexfloating], n: int,
+                      threshold_N: NDArray[np.float64]) -> NDArray[np.intp]:
     """Rows whose :func:`history_bound` reaches `threshold_N`: those that need a transform.
 
     A row whose first :data:`PREFIX_BINS` bins alone (bin 0 left out) reach the threshold
     reaches it with all its bins, every term of the bound being >= 0: the rest of its bound
-    is not summed. The others get the whole bound. A row that lifts off is then decided, at 2^18
-    samples, after a sixteenth of its bins.
+    is not summed. The others get the whole bound. A row that lifts off is then decided, at
+    2^18 samples, after a sixteenth of its bins.
     """
-    threshold = np.asarray(threshold_N, dtype=np.float64)
     k = min(PREFIX_BINS, n // 2)
-    prefix = 2.0 * np.sum(np.abs(spectra[:, 1:k]), axis=-1, dtype=np.float64) / n
+    return decided_rows(spectra[:, :k], lambda r: spectra[r], n, threshold_N)
+
+
+def decided_rows(head: NDArray[np.complexfloating], row: Any, n: int,
+                 threshold_N: NDArray[np.float64]) -> NDArray[np.intp]:
+    """:func:`rows_to_transform` of rows given as their first bins `head` (k, K) and a
+    function `row` giving row r's whole half spectrum when its first bins do not decide
+    (for rows formed on demand, as a sweep's sums and differences are)."""
+    threshold = np.asarray(threshold_N, dtype=np.float64)
+    prefix = 2.0 * np.sum(np.abs(head[:, 1:]), axis=-1, dtype=np.float64) / n
     surely = prefix >= threshold
-    rest = np.flatnonzero(~surely)
-    if rest.size:
-        surely[rest] = history_bound(spectra[rest], n) >= threshold[rest]
+    for r in np.flatnonzero(~surely):
+        surely[r] = history_bound(row(r)[None], n)[0] >= threshold[r]
     return np.flatnonzero(surely)
 
 
@@ -230,7 +239,7 @@ def lift_off_shares(spectra: NDArray[np.complexfloating], n: int, first: NDArray
     """
     static = np.asarray(static_N, dtype=np.float64)
     out = np.zeros(spectra.shape[0])
-    need = _rows_to_transform(spectra, n, (1.0 - LIFT_BOUND_MARGIN) * static)
+    need = rows_to_transform(spectra, n, (1.0 - LIFT_BOUND_MARGIN) * static)
     if need.size == 0:
         return out
     # rows by groups of bounded size: the working set is a few single-precision histories

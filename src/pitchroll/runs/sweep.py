@@ -407,13 +407,28 @@ def _beta_coefficients(
     road: Any, p: ModelParameters, speed: float, spacing: float | None
 ) -> tuple[NDArray[np.complex128], ...]:
     """Beta-independent coefficients of one parameter set (see
-    :func:`pitchroll.solvers.model.beta_rational_coefficients`), flattened to (n_freq,)."""
+    :func:`pitchroll.solvers.model.beta_rational_coefficients`), flattened to (n_freq,).
+
+    Bin by bin, so in blocks of :data:`COEFFICIENT_BLOCK` bins: the formula's forty-odd
+    temporaries are a block's size and reused block after block, not the spectrum's (the
+    same arithmetic; numpy's vectorised loops round about one product in ten to the other
+    neighbour, 1 unit in the last place, as they do for arrays of other lengths)."""
     from pitchroll.solvers.spectral import contact_inputs
 
-    kappa = road.kappa_rad_per_m
+    omega = road.kappa_rad_per_m * speed
     z1, z2 = contact_inputs(road, p, spacing)
-    coeffs = beta_rational_coefficients(kappa * speed, p, z1, z2)
-    return tuple(np.ravel(c) for c in coeffs)
+    z1, z2 = np.broadcast_arrays(z1, z2)
+    out = tuple(np.empty(omega.size, dtype=complex) for _ in range(6))
+    for a in range(0, omega.size, COEFFICIENT_BLOCK):
+        sl = slice(a, min(a + COEFFICIENT_BLOCK, omega.size))
+        part = beta_rational_coefficients(omega[sl], p, z1[..., sl], z2[..., sl])
+        for whole, block in zip(out, part, strict=True):
+            whole[sl] = np.ravel(block)
+    return out
+
+
+#: Bins per block of :func:`_beta_coefficients`.
+COEFFICIENT_BLOCK = 8192
 
 
 def _stats_beta(
@@ -435,30 +450,49 @@ def _stats_beta(
     weights = np.stack(columns, axis=1)  # (n_freq, 12): contact, force/rate, power of beta
     f_std = np.empty((2, betas.size))
     r_std = np.empty((2, betas.size))
-    step = max(1, BLOCK_ELEMENTS // d0.size)
+    # blocks of bins x betas small enough to stay in a core's cache through the five passes
+    # of the Horner form; each block's sums kept apart and added in the bins' order, so the
+    # numbers do not depend on the threads
+    n_freq = d0.size
+    chunk = min(n_freq, STATS_BINS)
+    step = max(1, BLOCK_ELEMENTS // chunk)
+    items = [(lo, a) for lo in range(0, betas.size, step) for a in range(0, n_freq, chunk)]
 
-    def block(lo: int) -> None:
+    def block(item: tuple[int, int]) -> NDArray[np.float64]:
+        lo, a = item
         b = betas[lo : lo + step]
-        inv_den = np.multiply.outer(b, den[2])  # Horner in place: 1 / (d0 + b (d1 + b d2))
-        inv_den += den[1]
+        sl = slice(a, a + chunk)
+        inv_den = np.multiply.outer(b, den[2][sl])  # Horner in place: 1 / (d0 + b (d1 + b d2))
+        inv_den += den[1][sl]
         inv_den *= b[:, None]
-        inv_den += den[0]
+        inv_den += den[0][sl]
         np.reciprocal(inv_den, out=inv_den)
-        sums = (inv_den @ weights).reshape(b.size, 2, 2, 3)
-        powers = np.stack([np.ones_like(b), b, b * b], axis=1)  # (n_b, 3)
-        total = np.einsum("bcfj,bj->cfb", sums, powers)  # (contact, force/rate, n_b)
-        f_std[:, lo : lo + step] = np.sqrt(np.maximum(total[:, 0], 0.0))
-        r_std[:, lo : lo + step] = np.sqrt(np.maximum(total[:, 1], 0.0))
+        return np.asarray(inv_den @ weights[sl])  # (n_b, 12)
 
-    starts = range(0, betas.size, step)
-    if len(starts) > 1:  # numpy releases the GIL in these loops: blocks run on all cores
+    workers = min(len(items), os.cpu_count() or 1)
+    if workers > 1:  # numpy releases the GIL in these loops: blocks run on all cores
         from concurrent.futures import ThreadPoolExecutor
 
-        with ThreadPoolExecutor(max_workers=min(len(starts), os.cpu_count() or 1)) as pool:
-            list(pool.map(block, starts))
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            parts = list(pool.map(block, items))
     else:
-        block(0)
+        parts = [block(item) for item in items]
+    for lo in range(0, betas.size, step):
+        b = betas[lo : lo + step]
+        sums = np.zeros((b.size, 12))
+        for (start, _), part in zip(items, parts, strict=True):
+            if start == lo:
+                sums += part
+        sums4 = sums.reshape(b.size, 2, 2, 3)
+        powers = np.stack([np.ones_like(b), b, b * b], axis=1)  # (n_b, 3)
+        total = np.einsum("bcfj,bj->cfb", sums4, powers)  # (contact, force/rate, n_b)
+        f_std[:, lo : lo + step] = np.sqrt(np.maximum(total[:, 0], 0.0))
+        r_std[:, lo : lo + step] = np.sqrt(np.maximum(total[:, 1], 0.0))
     return f_std, r_std
+
+
+#: Bins per block of :func:`_stats_beta` (its blocks of bins x betas stay in cache).
+STATS_BINS = 4096
 
 
 def _stats_beta_histories(

@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 
 from pitchroll.base.errors import ProfileError
 from pitchroll.base.limits import MAX_SAMPLES_PER_TRACK, check_samples
+from pitchroll.base.memory import give_back_freed_memory
 from pitchroll.road.profile import RoadProfile
 
 #: Elevation units the text reader accepts, with their factor to metres.
@@ -402,25 +403,11 @@ def _fast_table(
     except (pa.ArrowException, _Fallback, ValueError, OSError):
         return None
     finally:
-        _give_back_freed_memory()
+        give_back_freed_memory()
     if n == 0:
         return None
     check_samples(n, f"{p}: the table", ProfileError)
     return xs[:n], _compact(zs, n)
-
-
-def _give_back_freed_memory() -> None:
-    """Return the heap's free pages to the system (glibc's ``malloc_trim``; nothing
-    elsewhere). The reader's blocks are freed by then, but glibc keeps freed heap memory
-    for later: 1 x the sample bytes at 2^20 samples (benchmarks/bench_memory.py)."""
-    import ctypes
-
-    try:
-        trim = ctypes.CDLL(None).malloc_trim  # the process's own symbols: libc's, if glibc
-    except (OSError, AttributeError, TypeError):  # no such symbol; CDLL(None) on Windows
-        return
-    trim.argtypes = [ctypes.c_size_t]
-    trim(0)
 
 
 def _compact(zs: NDArray[np.float64], n: int) -> NDArray[np.float64]:

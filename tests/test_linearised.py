@@ -224,6 +224,33 @@ def test_sweep_of_the_friction(road) -> None:  # type: ignore[no-untyped-def]
         run_sweep([road], desc, None, [speed], {"axle.2.suspension_friction": values})
 
 
+def test_a_grid_without_friction_is_linear(road, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A spectral sweep judges point by point: friction set to 0 while another field is
+    swept is a linear grid (each point the spectral answer of its own friction-free
+    vehicle); friction above 0 at any point is refused in one line. (The steel-leaf truck
+    without its bump stops: friction its only nonlinear element.)"""
+    from importlib import resources
+
+    text = (resources.files("pitchroll.data") / "vehicles" / "rigid-2axle-steel-leaf.toml"
+            ).read_text(encoding="utf-8")
+    leaf = tmp_path / "leaf.toml"
+    leaf.write_text("\n".join(ln for ln in text.splitlines()
+                              if not ln.startswith("bump_stop")), encoding="utf-8")
+    desc = load_whole_vehicle(str(leaf)).with_values({"wheel_paths": 1})
+    speed = 70 / 3.6
+    stiff = [3e6, 4e6]
+    grid = {"axle.2.suspension_friction": [0.0], "axle.1.tire_stiffness": stiff}
+    sw = run_sweep([road], desc, None, [speed], grid)
+    for i, k in enumerate(stiff):
+        one = analyze(road, desc.with_values({"axle.2.suspension_friction": 0.0,
+                                              "axle.1.tire_stiffness": k}), speed,
+                      histories=False)
+        assert sw.force_std_N[0, 0, 0, i] == pytest.approx(one.force_std_N, rel=1e-12)
+    with pytest.raises(OptionError, match="use --solver nonlinear"):
+        run_sweep([road], desc, None, [speed],
+                  {"axle.2.suspension_friction": [0.0, 2e3], "axle.1.tire_stiffness": stiff})
+
+
 def test_unknown_start_is_refused(road) -> None:  # type: ignore[no-untyped-def]
     v = assemble(_pitch_plane("rigid-2axle-steel-leaf"))
     with pytest.raises(OptionError, match="allowed: stuck, sliding"):

@@ -77,6 +77,17 @@ def check_grid(description: Any, grid: Mapping[str, Sequence[float]], n_other: i
                 raise OptionError(f"--set {name}={value:g}: {text}") from None
 
 
+def _any_point_nonlinear(description: Any, grid: Mapping[str, Sequence[float]],
+                         is_nonlinear: Any) -> bool:
+    """Whether any point of the grid (every combination of its values; the description
+    itself without a grid) has a nonlinear suspension element."""
+    if not grid:
+        return bool(is_nonlinear(description))
+    names = list(grid)
+    return any(is_nonlinear(description.with_values(dict(zip(names, combo, strict=True))))
+               for combo in itertools.product(*(grid[n] for n in names)))
+
+
 def _check_work(profiles: Sequence[RoadProfile], speeds: Sequence[float],
                 grid: Mapping[str, Sequence[float]], solver: str, wheels: int) -> None:
     """Refuse a sweep that would take hours (:func:`pitchroll.base.limits.check_work`): every
@@ -210,11 +221,9 @@ def sweep_description(
     base = assemble(description)
     _check_work(profiles, speeds, grid, solver, base.n_wheels)  # before the values' checks
     check_grid(description, grid, len(speeds) * len(profiles))  # before any work
-    # a point has a nonlinear element when one value (or the base, unswept) gives it one
-    if solver == "spectral" and (
-            any(is_nonlinear(description.with_values({k: x}))
-                for k, xs in grid.items() for x in xs)
-            or (not grid and is_nonlinear(description))):
+    # point by point (a tenth of a millisecond each, against the point's own solve): a
+    # grid that sets the friction to 0 while it sweeps another field is linear throughout
+    if solver == "spectral" and _any_point_nonlinear(description, grid, is_nonlinear):
         raise OptionError(
             f"{description.source}: its suspensions have leaf friction, air springs or bump "
             "stops (pitchroll.vehicles.suspension), which the spectral solver (linear) cannot "

@@ -419,11 +419,15 @@ def _beta_coefficients(
     z1, z2 = contact_inputs(road, p, spacing)
     z1, z2 = np.broadcast_arrays(z1, z2)
     out = tuple(np.empty(omega.size, dtype=complex) for _ in range(6))
-    for a in range(0, omega.size, COEFFICIENT_BLOCK):
+
+    def block(a: int) -> None:
         sl = slice(a, min(a + COEFFICIENT_BLOCK, omega.size))
         part = beta_rational_coefficients(omega[sl], p, z1[..., sl], z2[..., sl])
-        for whole, block in zip(out, part, strict=True):
-            whole[sl] = np.ravel(block)
+        for whole, values in zip(out, part, strict=True):
+            whole[sl] = np.ravel(values)
+
+    for a in range(0, omega.size, COEFFICIENT_BLOCK):  # (on threads: slower, measured)
+        block(a)
     return out
 
 

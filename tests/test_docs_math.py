@@ -25,6 +25,7 @@ PAGE_EQUATIONS: dict[str, tuple[str, ...]] = {
     "fleets.md": ("F1", "F2", "F3", "W1", "W2", "W4"),
     "pavement-life.md": ("T1", "T2", "T3", "T4", "T5", "L1", "L2"),
     "suspensions.md": ("S1", "L1", "L2", "L3"),
+    "vehicles.md": tuple(f"V{k}" for k in range(1, 10)),
     "seed-equations.md": ("Eq 6, 7", "Eq 8a", "Eq 8b", "Eq 8c", "Eq 8d", "Eq 8e", "Eq 8f",
                           "Eq 8g", "Eq 10", "Eq 11", "Eq 12", "Eq 13", "Eq 16"),
     # no named equations: display maths all the same

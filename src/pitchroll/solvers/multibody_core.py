@@ -149,6 +149,21 @@ def solve_symmetric(entries: list[list[CArray | None]], rhs: list[CArray],
     -------
     ndarray, shape (n, ..., F)
         The solution (a view of `out`, its coordinate axis moved first, when given).
+
+    Examples
+    --------
+    Three complex-symmetric 2 x 2 systems (one per "frequency") against numpy's pivoting
+    solve; the third has a zero first pivot, which sends it to the pivoting solver:
+
+    >>> a11 = np.array([2.0 + 1j, 1.0, 0.0])
+    >>> a12 = np.array([0.5j, 2.0, 1.0 + 1j])
+    >>> a22 = np.array([3.0, 1.0 - 1j, 2.0])
+    >>> b = [np.array([1.0, 2.0, 3.0 + 0j]), np.array([1j, 0.0, 1.0 + 0j])]
+    >>> q = solve_symmetric([[a11, a12], [None, a22]], b)
+    >>> A = np.moveaxis(np.array([[a11, a12], [a12, a22]]), -1, 0)
+    >>> want = np.linalg.solve(A, np.array(b).T[..., None])[..., 0].T
+    >>> bool(np.allclose(q, want, rtol=1e-13, atol=0))
+    True
     """
     if out is None:
         out = np.empty((*rhs[0].shape[:-1], len(rhs), rhs[0].shape[-1]), dtype=complex)
@@ -403,6 +418,23 @@ def core_response(
     stroke : ndarray, shape (P, n_wheels, F)
         Spectrum of each suspended wheel's suspension stroke (parent point minus unsprung
         mass) [m]; 0 for wheels riding on a beam.
+
+    Examples
+    --------
+    The structured solve against the plain batched solve of the whole assembled system
+    (:func:`generic_force_spectra`), for the 3-D tractor-semitrailer and any wheel inputs:
+
+    >>> from pitchroll.vehicles.assembly import assemble
+    >>> from pitchroll.vehicles.loading import load_whole_vehicle
+    >>> truck = assemble(load_whole_vehicle("vbi2d-2a3-3d"))
+    >>> omega = np.linspace(0.5, 200.0, 300)
+    >>> rng = np.random.default_rng(3)
+    >>> shape = (truck.n_wheels, omega.size)
+    >>> z = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    >>> forces, _, _ = core_response(omega, [truck], z)
+    >>> plain = generic_force_spectra(omega, truck, z)
+    >>> bool(np.max(np.abs(forces[0] - plain)) < 1e-9 * np.max(np.abs(plain)))
+    True
     """
     core = _Core(vehicles)
     P, F = core.P, omega.size

@@ -194,6 +194,23 @@ def vehicle_system(vehicle: Vehicle, model: str) -> ContactSystem:
     ``axle`` and ``bicycle``: coordinates (y_1, y_2, y_s, y_3) of Eqs 1-5 with the
     tires taken out; ``quarter``: (y_1, y_s) of contact 1's corner, sprung mass
     (1 - alpha) M_s. Static loads by the lever rule (:meth:`Vehicle.static_loads`).
+
+    Examples
+    --------
+    With its tires on, the axle's system is the linear model of
+    :func:`pitchroll.solvers.model.matrices` (tires included there), and its static loads
+    carry the vehicle's weight:
+
+    >>> from pitchroll.solvers.model import matrices
+    >>> from pitchroll.vehicles.two_contact import preset
+    >>> axle = preset("seed-truck-axle")
+    >>> system = vehicle_system(axle, "axle")
+    >>> C, K = system.with_tires()
+    >>> bool(np.allclose(K, matrices(axle)["K"], rtol=1e-12)), system.n_contacts
+    (True, 2)
+    >>> weight = 9.80665 * (axle.sprung_mass + sum(axle.unsprung_mass))  # standard g
+    >>> bool(np.isclose(system.static_load_N.sum(), weight, rtol=1e-12))
+    True
     """
     loads = vehicle.static_loads(model)  # type: ignore[arg-type]
     static = np.asarray(loads, dtype=float)

@@ -122,3 +122,44 @@ def test_blas_single_limits_and_gives_back() -> None:
     after = [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
     assert inside and all(t == 1 for t in inside)
     assert after == before
+
+
+def test_blas_single_from_overlapping_threads_gives_back_once() -> None:
+    """BLAS's thread count is the process's: two threads whose blocks overlap (A enters,
+    B enters, A leaves, B leaves) keep one thread until B leaves, and the setting from
+    before comes back after both (not one thread for good)."""
+    import threading
+
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    from pitchroll.base.threads import blas_single
+
+    def blas() -> list[int]:
+        return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+
+    np.ones((4, 4)) @ np.ones((4, 4))  # numpy's BLAS loaded
+    with threadpool_limits(limits=2, user_api="blas"):  # more than one, on any machine
+        before = blas()
+        a_in, b_in, a_out = threading.Event(), threading.Event(), threading.Event()
+        seen: dict[str, list[int]] = {}
+
+        def a() -> None:
+            with blas_single():
+                a_in.set()
+                b_in.wait(10)
+            a_out.set()
+
+        def b() -> None:
+            a_in.wait(10)
+            with blas_single():
+                b_in.set()
+                a_out.wait(10)
+                seen["b after a left"] = blas()
+
+        threads = [threading.Thread(target=a), threading.Thread(target=b)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(20)
+        assert seen["b after a left"] and all(n == 1 for n in seen["b after a left"])
+        assert blas() == before

@@ -1,32 +1,28 @@
-"""The C allocator's part in a run: one place for how freed memory is kept or given back.
+"""The C allocator's part in a run: one place for giving freed memory back.
 
-A pitchroll run makes and frees arrays of the same few sizes again and again (a block of
-a sweep's spectra, the FFT's own scratch in every transform call, a block's temporaries).
-glibc's malloc hands such arrays (above 128 KiB) back to the kernel at each ``free`` and
-takes fresh pages at the next ``malloc``, which the kernel zeroes page by page: on the
-benchmark's beta sweep, 58,000 page faults and 0.2 s of system time in the lift-off check
-alone, against 9,600 faults with freed arrays kept for reuse. :func:`keep_freed_arrays`
-sets its two thresholds once, for the command line's process: arrays up to
-:data:`MMAP_THRESHOLD_BYTES` come from the heap and freed memory stays there up to
-:data:`TRIM_THRESHOLD_BYTES` (both must be set: fixing only one turns glibc's adaptive
-threshold off and every large array is a fresh mapping again). The peak a run holds is
-unchanged: memory is reused, not added. :func:`give_back_freed_memory` returns what is free
-at once, where a step is over and its memory is not needed again (the profile reader's
-blocks). Elsewhere than glibc both do nothing.
+:func:`give_back_freed_memory` returns what is free at once, where a step is over and its
+memory is not needed again (the profile reader's blocks). Elsewhere than glibc it does
+nothing.
+
+glibc's own thresholds are left as they are, on purpose. Fixing them for the command
+line's process (``mallopt``: arrays up to 16 MiB from the heap, 128 MiB of freed heap kept)
+was tried for issue 21 and measured, whole ``pitchroll`` processes, peak RSS and CPU time
+(medians of 5-10 runs on two shared cores, 22 Dec 2026): the 100-value beta sweep of
+``benchmarks/bench_sweep.py`` took 13,000-15,000 fewer page faults and 0.02-0.05 s less
+CPU of about 1 s, its wall time within the noise, but its peak rose by 19-23 MiB (from
+208-212 to 231 MiB); ``pitchroll analyze`` of 2^20 samples x 2 tracks rose by 3-8 MiB (its
+lead-in boundary 0.09 s less system time); only at 2^22 samples with the lead-in boundary
+did the peak fall (82 MB). A peak must not rise for a speed-up, and smaller thresholds cost
+what they saved (16 MiB kept: the sweep's peak within its noise, but ``analyze``'s lead-in
+run 1.7 times the page faults of glibc's defaults and its closed run 6 MiB more). Part of
+the rise is glibc's arena of each thread, each keeping its own freed memory (a sweep runs on
+several threads): with one arena (``MALLOC_ARENA_MAX=1``) the sweep's peak rose by 5 MiB.
 """
 
 from __future__ import annotations
 
 import ctypes
 from typing import Any
-
-#: Arrays up to this size come from the heap, not a fresh mapping [bytes].
-MMAP_THRESHOLD_BYTES = 16 << 20
-#: Free memory at the heap's top kept for reuse up to this size [bytes].
-TRIM_THRESHOLD_BYTES = 128 << 20
-# glibc's mallopt parameters (malloc.h)
-_M_TRIM_THRESHOLD = -1
-_M_MMAP_THRESHOLD = -3
 
 
 def _libc_function(name: str) -> Any:
@@ -37,27 +33,15 @@ def _libc_function(name: str) -> Any:
         return None
 
 
-def keep_freed_arrays() -> bool:
-    """Keep freed arrays for reuse in this process (module docstring); True if set.
-
-    Examples
-    --------
-    >>> keep_freed_arrays() in (True, False)  # False where the C library is not glibc
-    True
-    """
-    mallopt = _libc_function("mallopt")
-    if mallopt is None:
-        return False
-    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
-    mallopt.restype = ctypes.c_int
-    return bool(mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)
-                and mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES))
-
-
 def give_back_freed_memory() -> None:
     """Return the heap's free pages to the system now (glibc's ``malloc_trim``; nothing
     elsewhere): freed memory a step does not need again (the reader's blocks: 1 x the
-    sample bytes at 2^20 samples, benchmarks/bench_memory.py)."""
+    sample bytes at 2^20 samples, benchmarks/bench_memory.py).
+
+    Examples
+    --------
+    >>> give_back_freed_memory()  # at any time: only free pages go
+    """
     trim = _libc_function("malloc_trim")
     if trim is None:
         return

@@ -43,12 +43,6 @@ from typing import Any  # noqa: E402
 
 import click  # noqa: E402
 
-from pitchroll.base.memory import keep_freed_arrays  # noqa: E402
-
-# a command line run is one process of pitchroll's own: freed arrays kept for reuse
-# (pitchroll.base.memory), set before any large array is made
-keep_freed_arrays()
-
 #: click's "no arguments: here is the help" error (click >= 8.2); a class no error is of before.
 _NO_ARGS_IS_HELP: type[click.UsageError] = getattr(
     click.exceptions, "NoArgsIsHelpError", type("_Never", (click.UsageError,), {}))

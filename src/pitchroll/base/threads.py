@@ -5,9 +5,10 @@ pitchroll parallelises its large loops itself, block by block on the machine's c
 interpreter lock inside each block. A matrix product inside such a block would start
 BLAS's own threads as well: more threads than cores, and OpenBLAS's idle threads spin
 for a while after each product, taking the cores from the blocks still running (on two
-cores, about 0.3 s of a 0.8 s beta sweep). :func:`blas_single` keeps BLAS to one thread
-while pitchroll's threads run, through ``threadpoolctl`` (the BLAS libraries numpy and
-scipy load, whichever they are), and gives the previous setting back after.
+shared cores, 0.03-0.05 s of a 0.4-0.5 s beta sweep in one process, best of 4).
+:func:`blas_single` keeps BLAS to one thread while pitchroll's threads run, through
+``threadpoolctl`` (the BLAS libraries numpy and scipy load, whichever they are), and gives
+the previous setting back after.
 
 BLAS's thread count is one setting of the whole process, not of a thread: a product's
 last bits depend on it (OpenBLAS splits a product by threads; a beta sweep's statistics

@@ -32,7 +32,8 @@ BETAS_PER_CHECK = 4
 CHECK_THREADS = 4
 #: ``F_1 + F_2`` counts as independent of beta when ``E_s0 D_1 - E_s1 D_0`` (the numerator
 #: of its change with beta) stays below this fraction of its terms' size, bin by bin:
-#: ten thousand times double-precision rounding, ten million times below single precision's.
+#: about ten thousand times double-precision rounding, a hundred thousand times below
+#: single precision's (the histories' own).
 SYMMETRY_TOLERANCE = 1e-12
 
 
@@ -100,19 +101,27 @@ def lift_off_beta(
     """Lift-off share for many betas from the rational form, shape (n_contacts, n_beta)
     (in single precision, as :func:`window_min_share`), a few betas per block on the
     machine's cores (:func:`in_threads`; numpy's transforms and array operations release
-    the interpreter lock): each beta the same numbers as alone.
+    the interpreter lock): the numbers do not depend on the blocks' threads
+    (tests/test_sweep_threads.py).
 
     The spectra ``F_c = (E_c0 - beta E_c1) / (D_0 - beta D_1)`` are built without a
-    complex division (numpy's, Smith's algorithm, costs as much as the transform):
-    ``1 / D = conj(D) / |D|^2`` with ``|D|^2`` a sum of squares, so as accurate (a few
-    units of single-precision rounding) at a third of the cost. The coefficients are first
-    divided, bin by bin, by ``max(|D_0|, |D_1|)`` in double precision (the ratio is
-    unchanged), so that ``|D|^2`` can neither overflow nor underflow in single precision.
+    complex division (numpy's, Smith's algorithm: 2.1 ms for 2^17 bins in single
+    precision, two thirds of one row's inverse transform at 2^18 samples):
+    ``1 / D = conj(D) / |D|^2`` with ``|D|^2`` a sum of squares, as accurate (2.5e-7
+    relative against 2.0e-7 for numpy's division, two units of single-precision rounding)
+    at a quarter of the cost (0.5 ms with the numerator's product). The coefficients are
+    first divided, bin by bin, by ``max(|D_0|, |D_1|)`` in double precision (the ratio is
+    unchanged), so that ``|D|^2`` cannot overflow in single precision, nor underflow unless
+    ``D`` itself cancels to 1e-19 of its terms (a resonance without damping).
 
     When ``F_1 + F_2`` does not depend on beta (:func:`beta_independent_sum`), the
     histories are ``s + d`` and ``s - d`` with ``s`` the transform of ``(F_1 + F_2) / 2``,
-    made once, and ``d`` that of ``(F_1 - F_2) / 2``, one transform per beta instead of
-    two; the spectra ``F_1, F_2`` are still formed, for the bound that skips a transform.
+    made once from the first beta's spectra (any beta's, to rounding: a beta alone may
+    differ from it in a sample within single-precision rounding of lift-off), and ``d``
+    that of ``(F_1 - F_2) / 2``, one transform per beta instead of two. Each contact's
+    spectrum is still formed for the bound that skips a transform: its first
+    :data:`~pitchroll.solvers.realfft.PREFIX_BINS` bins, and whole only where those do not
+    decide.
     """
     from pitchroll.solvers.realfft import LIFT_BOUND_MARGIN, PREFIX_BINS, decided_rows
 
@@ -132,8 +141,9 @@ def lift_off_beta(
     m = scale.size
     n_fft, n_data = road.n_fft, road.n_data
     out = np.zeros((2, betas.size))
-    # a few betas per transform call: numpy plans each call's transform anew, which at an
-    # 11-smooth length costs as much as two rows' transforms
+    # a few betas per transform call: each call of numpy's transform costs about one or two
+    # rows' transforms of its own at 2^18 samples (measured at 2^18 and the closed
+    # boundary's 11-smooth 261,360)
     step = max(1, min(BETAS_PER_CHECK, CHECK_BLOCK_ELEMENTS // (2 * m)))
     rooms = threading.local()  # each thread's buffers, made once, reused block by block
 

@@ -182,8 +182,9 @@ def rows_to_transform(spectra: NDArray[np.complexfloating], n: int,
 
     A row whose first :data:`PREFIX_BINS` bins alone (bin 0 left out) reach the threshold
     reaches it with all its bins, every term of the bound being >= 0: the rest of its bound
-    is not summed. The others get the whole bound. A row that lifts off is then decided, at
-    2^18 samples, after a sixteenth of its bins.
+    is not summed. The others get the whole bound. A row whose bound lies well above the
+    threshold (as a row that lifts off usually has) is then decided, at 2^18 samples, after a
+    sixteenth of its bins.
     """
     k = min(PREFIX_BINS, n // 2)
     return decided_rows(spectra[:, :k], lambda r: spectra[r], n, threshold_N)

@@ -454,9 +454,10 @@ def _stats_beta(
     weights = np.stack(columns, axis=1)  # (n_freq, 12): contact, force/rate, power of beta
     f_std = np.empty((2, betas.size))
     r_std = np.empty((2, betas.size))
-    # blocks of bins x betas small enough to stay in a core's cache through the five passes
-    # of the Horner form; each block's sums kept apart and added in the bins' order, so the
-    # numbers do not depend on the threads
+    # blocks of bins x betas small enough to stay in the processor's shared (L3) cache
+    # through the five passes of the Horner form (100 betas x 4096 bins of complex128:
+    # 6.4 MiB, more than a core's L2); each block's sums kept apart and added in the bins'
+    # order, so the numbers do not depend on the threads
     n_freq = d0.size
     chunk = min(n_freq, STATS_BINS)
     step = max(1, BLOCK_ELEMENTS // chunk)
@@ -495,7 +496,7 @@ def _stats_beta(
     return f_std, r_std
 
 
-#: Bins per block of :func:`_stats_beta` (its blocks of bins x betas stay in cache).
+#: Bins per block of :func:`_stats_beta` (its blocks of bins x betas stay in the L3 cache).
 STATS_BINS = 4096
 
 

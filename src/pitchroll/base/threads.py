@@ -12,7 +12,7 @@ the previous setting back after.
 
 BLAS's thread count is one setting of the whole process, not of a thread: a product's
 last bits depend on it (OpenBLAS splits a product by threads; a beta sweep's statistics
-differ by 1e-15 relative with one BLAS thread or two), and a caller that runs sweeps from
+differ by up to 2e-15 relative with one BLAS thread or two), and a caller that runs sweeps from
 several threads at once must neither see it restored under a sweep still running nor
 find it left at one thread after all of them. So the limit is counted: the first
 :func:`blas_single` to enter sets it, the last to leave (in whichever thread) gives the

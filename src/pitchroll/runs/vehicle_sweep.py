@@ -84,8 +84,11 @@ def _any_point_nonlinear(description: Any, grid: Mapping[str, Sequence[float]],
     if not grid:
         return bool(is_nonlinear(description))
     names = list(grid)
-    return any(is_nonlinear(description.with_values(dict(zip(names, combo, strict=True))))
-               for combo in itertools.product(*(grid[n] for n in names)))
+    try:
+        return any(is_nonlinear(description.with_values(dict(zip(names, combo, strict=True))))
+                   for combo in itertools.product(*(grid[n] for n in names)))
+    except VehicleError as exc:  # a combination of valid values that is none: named
+        raise OptionError(_bad_point(description, grid, exc)) from None
 
 
 def _check_work(profiles: Sequence[RoadProfile], speeds: Sequence[float],

@@ -173,8 +173,22 @@ def lift_off_beta(
     half_sum = np.empty((2, 1, m), dtype=np.complex64)  # (F_1 + F_2) / 2: any beta's
     if split:
         spectra(np.float32(betas[0]), half_sum, 0, (0,))
-    history: list[NDArray[Any]] = []  # its history, made once, when first needed
+    # its history s, made once when first needed, and the limits -W_1 - s, s + W_2 the half
+    # difference's history is held against, once per pair of static loads W_1, W_2
+    history: list[NDArray[Any]] = []
+    held: dict[tuple[float, float], tuple[NDArray[Any], NDArray[Any]]] = {}
     made = threading.Lock()
+
+    def limits(w1: float, w2: float) -> tuple[NDArray[Any], NDArray[Any]]:
+        with made:
+            if not history:
+                history.append(np.fft.irfft(half_sum[0, 0], n=n_fft))
+            if (w1, w2) not in held:
+                if len(held) > 4:  # a grid of many loads: a few pairs' limits held at once
+                    held.clear()
+                s = history[0]
+                held[w1, w2] = (np.float32(-w1) - s, s + np.float32(w2))
+            return held[w1, w2]
 
     def block(lo: int) -> None:
         k = min(step, betas.size - lo)
@@ -205,25 +219,21 @@ def lift_off_beta(
         rows = sorted(need[0] | need[1])
         if not rows:
             return
-        with made:
-            if not history:
-                history.append(np.fft.irfft(half_sum[0, 0], n=n_fft))
-        s = history[0]
         d = np.fft.irfft(forces[1, rows], n=n_fft, axis=-1, out=rooms.hist[: len(rows)])
-        total = rooms.hist[len(rows)]
         for i, j in enumerate(rows):
             first = int(firsts[lo + j])
             if first >= n_data:
                 continue
-            for c in (0, 1):
-                if j not in need[c]:
-                    continue
-                if c == 0:
-                    np.add(s, d[i], out=total)  # contact 1: s + d
-                else:
-                    np.subtract(s, d[i], out=total)  # contact 2: s - d
-                lifted = np.count_nonzero(total[first:n_data] <= np.float32(-static[lo + j, c]))
-                out[c, lo + j] = lifted / (n_data - first)
+            # contact 1 lifts off where s + d <= -W_1, i.e. d <= -W_1 - s; contact 2 where
+            # s - d <= -W_2, i.e. d >= s + W_2: against limits made once per static load
+            below, above = limits(float(static[lo + j, 0]), float(static[lo + j, 1]))
+            window = d[i, first:n_data]
+            if j in need[0]:
+                out[0, lo + j] = (np.count_nonzero(window <= below[first:n_data])
+                                  / (n_data - first))
+            if j in need[1]:
+                out[1, lo + j] = (np.count_nonzero(window >= above[first:n_data])
+                                  / (n_data - first))
 
     in_threads(block, list(range(0, betas.size, step)))
     return out

@@ -443,15 +443,19 @@ def _stats_beta(
     |F_i|^2 is a ratio of real quadratics in beta at each frequency."""
     e10, e11, e20, e21, d0, d1 = coeffs
     wf, wr = _parseval_weights(road, speed)
-    den = _quadratic(d0, d1)
-    # sum_k w_k num_k(beta) / den_k(beta) = sum_j beta^j [(1 / den(beta)) @ (w num_j)]:
-    # one matrix product per block of betas gives all Parseval sums at once
-    columns: list[NDArray[np.float64]] = []
-    for e0, e1 in ((e10, e11), (e20, e21)):
-        num = _quadratic(e0, e1)
-        for w in (wf, wr):
-            columns.extend(w * q for q in num)
-    weights = np.stack(columns, axis=1)  # (n_freq, 12): contact, force/rate, power of beta
+
+    def weights_of(sl: slice) -> tuple[tuple[NDArray[np.float64], ...], NDArray[np.float64]]:
+        """The bins `sl`'s denominator quadratic and weights (bins, 12): contact,
+        force/rate, power of beta. sum_k w_k num_k(beta) / den_k(beta) =
+        sum_j beta^j [(1 / den(beta)) @ (w num_j)]: one matrix product per block of betas
+        gives all Parseval sums at once."""
+        columns: list[NDArray[np.float64]] = []
+        for e0, e1 in ((e10[sl], e11[sl]), (e20[sl], e21[sl])):
+            num = _quadratic(e0, e1)
+            for w in (wf[sl], wr[sl]):
+                columns.extend(w * q for q in num)
+        return _quadratic(d0[sl], d1[sl]), np.stack(columns, axis=1)
+
     f_std = np.empty((2, betas.size))
     r_std = np.empty((2, betas.size))
     # blocks of bins x betas small enough to stay in the processor's shared (L3) cache
@@ -466,13 +470,13 @@ def _stats_beta(
     def block(item: tuple[int, int]) -> NDArray[np.float64]:
         lo, a = item
         b = betas[lo : lo + step]
-        sl = slice(a, a + chunk)
-        inv_den = np.multiply.outer(b, den[2][sl])  # Horner in place: 1 / (d0 + b (d1 + b d2))
-        inv_den += den[1][sl]
+        den, weights = weights_of(slice(a, a + chunk))  # (the bins' own: cache-sized)
+        inv_den = np.multiply.outer(b, den[2])  # Horner in place: 1 / (d0 + b (d1 + b d2))
+        inv_den += den[1]
         inv_den *= b[:, None]
-        inv_den += den[0][sl]
+        inv_den += den[0]
         np.reciprocal(inv_den, out=inv_den)
-        return np.asarray(inv_den @ weights[sl])  # (n_b, 12)
+        return np.asarray(inv_den @ weights)  # (n_b, 12)
 
     workers = min(len(items), os.cpu_count() or 1)
     if workers > 1:  # numpy releases the GIL in these loops: blocks run on all cores

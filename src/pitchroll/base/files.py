@@ -144,7 +144,8 @@ def check_text_head(p: Path, head: bytes, what: str) -> bytes:
     """
     for bom, name in _OTHER_BOMS:
         if head.startswith(bom):
-            raise ProfileError(f"{p}: {name} text; save it as UTF-8 (or ASCII) and read that")
+            raise ProfileError(f"{quoted(p)}: {name} text; save it as UTF-8 (or ASCII) and "
+                               "read that")
     if head.startswith(codecs.BOM_UTF8):
         head = head[len(codecs.BOM_UTF8):]
     sample = head[:4096]
@@ -155,8 +156,9 @@ def check_text_head(p: Path, head: bytes, what: str) -> bytes:
             (even.count(0) < 0.1 * len(even) and odd.count(0) > 0.9 * len(odd))
             or (odd.count(0) < 0.1 * len(odd) and even.count(0) > 0.9 * len(even))
         ):
-            raise ProfileError(f"{p}: UTF-16 text; save it as UTF-8 (or ASCII) and read that")
-        raise ProfileError(f"{p}: binary data, not {what}")
+            raise ProfileError(f"{quoted(p)}: UTF-16 text; save it as UTF-8 (or ASCII) and "
+                               "read that")
+        raise ProfileError(f"{quoted(p)}: binary data, not {what}")
     return head
 
 
@@ -255,7 +257,7 @@ def read_toml(p: Path, what: str, error: type[Exception]) -> dict[str, object]:
     try:
         raw = p.read_bytes()
     except OSError as exc:
-        raise error(f"{p}: cannot read {what} file ({exc.strerror})") from None
+        raise error(f"{quoted(p)}: cannot read {what} file ({exc.strerror})") from None
     try:
         check_text_head(p, raw[:8192], f"a {what} TOML file")  # UTF-16/32, binary: named
     except ProfileError as exc:
@@ -267,7 +269,7 @@ def read_toml(p: Path, what: str, error: type[Exception]) -> dict[str, object]:
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         raise error(
-            f"{p}, line {line}: byte 0x{raw[exc.start]:02x} is not UTF-8; save the {what} "
+            f"{quoted(p)}, line {line}: byte 0x{raw[exc.start]:02x} is not UTF-8; save the {what} "
             "TOML file as UTF-8"
         ) from None
     return parse_toml(text, quoted(p), what, error)
@@ -313,7 +315,32 @@ def parse_toml(text: str, where: str, what: str, error: type[Exception]) -> dict
         raise error(f"{where}: not a valid TOML {what} file ({first})") from None
     except RecursionError:  # pragma: no cover - the nesting check comes first
         raise error(f"{where}: nested too deeply to read as a {what} TOML file") from None
+    except ValueError:  # an integer of more digits than Python converts (4300)
+        raise error(f"{where}: an integer of thousands of digits; a {what} TOML file allows "
+                    f"integers of {_INT_RANGE_TEXT} (TOML's 64 bits)") from None
+    _check_integers(data, where, what, error)
     return data
+
+
+#: Integers a TOML file may hold (TOML 1.0: 64-bit signed; Python's parser takes any size,
+#: and a larger one overflows the float it becomes: issue 21).
+_INT_MIN, _INT_MAX = -(2**63), 2**63 - 1
+_INT_RANGE_TEXT = "-2^63 to 2^63-1"
+
+
+def _check_integers(value: object, where: str, what: str, error: type[Exception],
+                    key: str = "") -> None:
+    """Refuse an integer outside TOML's 64-bit range anywhere in `value`, naming its key."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _check_integers(v, where, what, error, f"{key}.{k}" if key else str(k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            _check_integers(v, where, what, error, f"{key}[{i + 1}]")
+    elif isinstance(value, int) and not isinstance(value, bool) and \
+            not _INT_MIN <= value <= _INT_MAX:
+        raise error(f"{where}: {key}: an integer of {len(str(abs(value)))} digits; a {what} "
+                    f"TOML file allows integers of {_INT_RANGE_TEXT} (TOML's 64 bits)")
 
 
 #: File that marks a folder as written by pitchroll and lists the files it wrote there.
@@ -616,12 +643,24 @@ def write_manifest(folder: str | Path, kind: str) -> None:
     _write_listed(folder, sorted(_listing(folder) - {FOLDER_MANIFEST}), kind)
 
 
+def refuse_broken_link(target: str | Path, option: str = "--out") -> None:
+    """Refuse an output folder `target` that is a symbolic link leading nowhere (a loop, or
+    to something missing): :meth:`pathlib.Path.exists` calls it absent, and writing would
+    fail half-way with an error about a temporary folder (issue 21)."""
+    target = Path(target)
+    if target.is_symlink() and not target.exists():
+        raise OptionError(
+            f"{option} {quoted(target)}: a symbolic link that leads to no folder (a loop, or "
+            "to something missing); give a folder, or a name that does not exist yet")
+
+
 def check_output_folder(target: str | Path, option: str = "--out") -> None:
     """Refuse a folder output that exists and is neither empty nor a pitchroll folder."""
     target = Path(target)
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
         raise OptionError(f"{option} {quoted(target)}: the folder {quoted(parent)} does not exist")
+    refuse_broken_link(target, option)
     if target.exists():
         if not target.is_dir():
             raise OptionError(

@@ -92,6 +92,9 @@ def command(
     from pitchroll.runs.sweep import range_values, run_sweep
     from pitchroll.vehicles.loading import resolve_model
 
+    if speeds_spec is not None and speed_kmh is not None:  # which one was meant?
+        raise OptionError("--speed and --speeds: give one (--speeds V1,V2,... holds every "
+                          "speed of the sweep)")
     if speeds_spec is not None:
         speeds = [speed_m_s(s, "--speeds") for s in range_values(speeds_spec, "--speeds")]
     elif speed_kmh is not None:

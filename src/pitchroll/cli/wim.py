@@ -67,7 +67,11 @@ def command(profile: str, at_m: float | None, fleet_path: str | None, half_width
                           "is scanned")
     from pitchroll.base.files import check_outputs  # an output onto an input: refused first
 
+    wim.check_half_width(half_width_m)  # the options first, before any work
     road = read_profile_file(profile, units)
+    x_end = road.x0_m + road.dx_m * (road.n_samples - 1)
+    if at_m is not None and not road.x0_m <= at_m <= x_end:  # off the record: no solve needed
+        raise OptionError(f"--at {at_m!r} m lies outside the road ({road.x0_m:g}-{x_end:g} m)")
     fleet = fleet_for(fleet_path, [road])
     # an output onto an input (the profile, the fleet, its vehicles): refused before solving
     check_outputs([("--out", out_path), ("--plot", plot_path)], [profile, fleet_path or profile])

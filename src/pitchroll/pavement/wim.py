@@ -418,6 +418,12 @@ def site_rms(point_ms: FArray, before: int, after: int, *, loop: bool = False) -
     return out
 
 
+def check_half_width(half_width_m: float) -> None:
+    """Refuse a search half-width that is not a finite distance >= 0 [m] (before solving)."""
+    if not (math.isfinite(half_width_m) and half_width_m >= 0):
+        raise OptionError(f"--half-width must be a distance >= 0 m, got {half_width_m!r}")
+
+
 def wim_assessment(run: FleetRun, at_m: float | None = None,
                    half_width_m: float = WIM_HALF_WIDTH_M, *,
                    site_approach_m: float = WIM_SITE_APPROACH_M,
@@ -448,8 +454,7 @@ def wim_assessment(run: FleetRun, at_m: float | None = None,
                                  and x_lo - 0.5 * p0.dx_m <= at_m <= x_hi + 0.5 * p0.dx_m):
         raise OptionError(f"--at {at_m!r} m lies outside the road positions every vehicle "
                           f"covers ({x_lo:g}-{x_hi:g} m)")
-    if not (math.isfinite(half_width_m) and half_width_m >= 0):
-        raise OptionError(f"--half-width must be a distance >= 0 m, got {half_width_m!r}")
+    check_half_width(half_width_m)
     n = hi - lo
     loop = run.boundary == "periodic"
     before = int(round(site_approach_m / p0.dx_m))

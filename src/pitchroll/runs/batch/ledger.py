@@ -40,7 +40,7 @@ from pathlib import Path
 from typing import Any
 
 from pitchroll.base.errors import OptionError
-from pitchroll.base.files import check_name, file_mode, shown
+from pitchroll.base.files import check_name, file_mode, refuse_broken_link, shown
 from pitchroll.runs.batch.failures import BatchError, error_text
 from pitchroll.runs.batch.parameters import RUN_FILE, RunParameters, read_run_file, run_record
 from pitchroll.runs.batch.tables import write_fleet_tables, write_tables
@@ -125,6 +125,7 @@ def check_output_folder(path: str | Path, params: RunParameters) -> None:
     """
     p = Path(path)
     check_name(p, "--out")
+    refuse_broken_link(p, "--out")
     if p.exists() and not p.is_dir():
         raise OptionError(f"--out {shown(p)}: is a file, not a folder")
     if not p.exists():

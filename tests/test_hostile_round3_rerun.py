@@ -1,0 +1,145 @@
+"""Hostile input, round three run again on main (issue 21): each case a real invocation.
+
+Bad input is one ``pitchroll: error:`` line and exit status 2, never a traceback; nothing
+of the user's changed and no folder made.
+"""
+
+from __future__ import annotations
+
+import os
+from importlib import resources
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from pitchroll.cli import main
+from pitchroll.road.io import write_profile
+from pitchroll.road.synthetic import synthesize
+from pitchroll.vehicles.two_contact import preset
+
+DATA = resources.files("pitchroll.data")
+STRUCTURE = Path(str(DATA.joinpath("structures/medium.toml")))
+
+
+def invoke(*args: object):  # type: ignore[no-untyped-def]
+    return CliRunner().invoke(main, [str(a) for a in args])
+
+
+def one_error(result) -> str:  # type: ignore[no-untyped-def]
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output and result.exception is None or \
+        isinstance(result.exception, SystemExit), result.exception
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("pitchroll: error:"), result.stderr
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def roads(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("rerun")
+    road = synthesize(120.0, 0.05, iso_class="A", coherence="isotropic", seed=1,
+                      band_cycles_per_m=(0.05, 2.0))
+    write_profile(road, folder / "road.csv")
+    one = synthesize(120.0, 0.05, iso_class="A", seed=3, band_cycles_per_m=(0.05, 2.0))
+    write_profile(one.with_tracks(one.elevation_m[:1], "left"), folder / "one.csv")
+    return folder
+
+
+def _listing(folder: Path) -> dict[str, bytes | str]:
+    out: dict[str, bytes | str] = {}
+    for p in sorted(folder.rglob("*")):
+        out[str(p.relative_to(folder))] = (f"link:{os.readlink(p)}" if p.is_symlink()
+                                           else p.read_bytes() if p.is_file() else "dir")
+    return out
+
+
+# ------------------------------------------------- integers beyond TOML's 64 bits
+def _axle_with(tmp_path: Path, mass: str) -> Path:
+    text = preset("seed-truck-axle").to_toml()
+    lines = [f"sprung_mass = {mass}" if ln.startswith("sprung_mass") else ln
+             for ln in text.splitlines()]
+    path = tmp_path / "v.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("digits", [30, 400, 5000])
+def test_a_vehicle_integer_of_many_digits_is_one_line(roads: Path, tmp_path: Path,
+                                                      digits: int) -> None:
+    # 400 digits overflowed the float it became (OverflowError), 5000 exceeded Python's
+    # digit limit inside the TOML parser (ValueError): both were tracebacks
+    vehicle = _axle_with(tmp_path, "9" * digits)
+    line = one_error(invoke("analyze", roads / "road.csv", "--vehicle", vehicle, "--model",
+                            "axle", "--speed", "80"))
+    assert "v.toml" in line and "64 bits" in line
+    if digits < 4300:
+        assert "sprung_mass" in line
+
+
+def test_a_plain_integer_still_reads(roads: Path, tmp_path: Path) -> None:
+    r = invoke("analyze", roads / "road.csv", "--vehicle", _axle_with(tmp_path, "6810"),
+               "--model", "axle", "--speed", "80", "--quiet")
+    assert r.exit_code == 0, r.output
+
+
+def test_a_structure_integer_of_many_digits_is_one_line(roads: Path, tmp_path: Path) -> None:
+    structure = tmp_path / "s.toml"
+    structure.write_text(STRUCTURE.read_text().replace("modulus = 3.0e9",
+                                                       "modulus = " + "9" * 400))
+    before = _listing(tmp_path)
+    line = one_error(invoke("life", roads / "road.csv", "--structure", structure, "--out",
+                            tmp_path / "L", "--quiet"))
+    assert "pavement.layer[1].modulus" in line
+    assert _listing(tmp_path) == before  # no folder made
+
+
+def test_a_fleet_integer_of_thousands_of_digits_is_one_line(roads: Path, tmp_path: Path) -> None:
+    fleet = tmp_path / "f.toml"
+    fleet.write_text("[fleet]\nx = " + "9" * 5000 + "\n")
+    line = one_error(invoke("fleet", roads / "road.csv", "--fleet", fleet, "--out",
+                            tmp_path / "o"))
+    assert "f.toml" in line and "integer" in line
+    assert not (tmp_path / "o").exists()
+
+
+# ------------------------------------------ an output folder that is a broken link
+@pytest.mark.parametrize("target", ["loop", "missing"])
+@pytest.mark.parametrize("command", ["fleet", "batch", "report"])
+def test_an_output_folder_that_is_a_broken_link_is_refused_first(
+        roads: Path, tmp_path: Path, command: str, target: str) -> None:
+    out = tmp_path / "o"
+    os.symlink("o" if target == "loop" else "nowhere", out)
+    before = _listing(tmp_path)
+    args: list[object] = {
+        "fleet": ["fleet", roads / "road.csv", "--out", out, "--quiet"],
+        "batch": ["batch", roads / "road.csv", "--vehicle", "seed-truck-axle", "--model",
+                  "axle", "--speed", "80", "--out", out, "--quiet"],
+        "report": ["report", roads / "road.csv", "--out", out],
+    }[command]
+    line = one_error(invoke(*args))
+    assert "--out" in line and "symbolic link" in line and "." + "o." not in line
+    assert _listing(tmp_path) == before
+
+
+# ------------------------------------------------------------- options that conflict
+def test_sweep_refuses_speed_and_speeds_together(roads: Path) -> None:
+    # --speed 80 was silently dropped for --speeds
+    line = one_error(invoke("sweep", roads / "road.csv", "--vehicle", "seed-truck-axle",
+                            "--model", "axle", "--speed", "80", "--speeds", "60,70"))
+    assert "--speed" in line and "--speeds" in line
+
+
+@pytest.mark.parametrize("option", [["--at", "60", "--half-width", "-5"], ["--at", "1e6"],
+                                    ["--at", "-10"]])
+def test_wim_options_off_the_road_are_refused_before_solving(
+        roads: Path, option: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    # were refused after the fleet's solve, behind its warnings (lift-off): two lines or more
+    import pitchroll.pavement.fleet.cases as cases
+
+    def no_solve(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the fleet was solved before the options were checked")
+
+    monkeypatch.setattr(cases, "run_fleet", no_solve)
+    line = one_error(invoke("wim", roads / "one.csv", *option))
+    assert option[-2] in line

@@ -50,7 +50,8 @@ def test_a_linearised_row_is_analyzes_answer(tmp_path: Path) -> None:
 
     spectral = tmp_path / "spec"
     done = invoke("batch", MEASURED, *LEAF, "--out", spectral, "-q")
-    assert done.exit_code == 0, done.output
+    # every file failed: a usage error naming the first failure, the folder its record
+    assert done.exit_code == 2 and "linearised" in done.stderr, done.output
     errors = pd.read_csv(spectral / "errors.csv")
     assert len(errors) == 1 and "linearised" in errors["error"].iloc[0]
 

@@ -143,3 +143,17 @@ def test_wim_options_off_the_road_are_refused_before_solving(
     monkeypatch.setattr(cases, "run_fleet", no_solve)
     line = one_error(invoke("wim", roads / "one.csv", *option))
     assert option[-2] in line
+
+
+# ------------------------------------------------- a batch whose every file failed
+@pytest.mark.parametrize("kind", ["vehicle", "fleet"])
+def test_a_batch_window_off_every_record_is_a_usage_error(roads: Path, tmp_path: Path,
+                                                          kind: str) -> None:
+    # exited 0, silently under --quiet, with every file in errors.csv
+    out = tmp_path / "B"
+    what = (["--vehicle", "seed-truck-axle", "--model", "axle", "--speed", "80"]
+            if kind == "vehicle" else ["--fleet", DATA.joinpath("fleets/example.toml")])
+    line = one_error(invoke("batch", roads / "road.csv", *what, "--out", out, "--start", "1e5",
+                            "--quiet"))
+    assert "every one of the 1" in line and "--start" in line and "errors.csv" in line
+    assert (out / "errors.csv").is_file()  # the record stays, resumable with --retry-errors

@@ -649,6 +649,32 @@ def say_interrupted(summary: Any, outdir: str, unit: str = "files") -> None:
     sys.exit(130)
 
 
+def say_failed(summary: Any, unit: str = "profiles") -> None:
+    """A usage error (exit status 2) when every file of a batch folder failed (a window off
+    every record, a vehicle that fits no road), naming the first failure: not a silent exit
+    status 0 under --quiet. Some failed: the summary line says how many. The folder stays:
+    errors.csv is the record, --retry-errors analyses them again."""
+    if not summary.n_errors or summary.n_results:
+        return
+    import csv
+    import os
+
+    from pitchroll.base.errors import OptionError
+    from pitchroll.base.files import quoted
+
+    first = ""
+    try:
+        with open(os.path.join(summary.outdir, "errors.csv"), newline="",
+                  encoding="utf-8") as fh:
+            row = next(csv.DictReader(fh), None)
+            first = " ".join(str((row or {}).get("error", "")).split())
+    except (OSError, UnicodeError, csv.Error):
+        pass
+    raise OptionError(f"{quoted(summary.outdir)}: every one of the {summary.n_errors} {unit} "
+                      "failed" + (f", the first: {first}" if first else "")
+                      + "; errors.csv lists why")
+
+
 def say_report_notes(notes: list[str], where: str) -> None:
     """One warning line for the warnings a report or the demo put into its notes."""
     if notes:

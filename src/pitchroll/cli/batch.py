@@ -16,6 +16,7 @@ from pitchroll.cli._common import (
     profile_reading,
     progress_bars,
     quiet_option,
+    say_failed,
     say_interrupted,
     show_progress,
     solver_option,
@@ -183,6 +184,7 @@ def _report(summary: Any, model: str, spacing: float | None, speed: float, bound
                    err=True)
     _say_lift_off(summary, solver)
     _say_warnings(summary)
+    say_failed(summary)
 
 
 def _say_warnings(summary: Any) -> None:

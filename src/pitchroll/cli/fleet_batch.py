@@ -103,6 +103,7 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
 def _report(summary: Any, params: Any, boundary: str, quiet: bool) -> None:
     """The summary lines and the warnings about the folder, after the run."""
     from pitchroll.base.warn import emit
+    from pitchroll.cli._common import say_failed
     from pitchroll.runs.batch import runner, worker
 
     warned = _sections_with_warnings(summary.outdir)
@@ -128,6 +129,7 @@ def _report(summary: Any, params: Any, boundary: str, quiet: bool) -> None:
     if warned:
         emit(f"{summary.outdir}: {warned} of {summary.n_results} sections have warnings "
              "(the warnings column of fleet.csv)")
+    say_failed(summary, "sections")
 
 
 def _sections_with_warnings(outdir: Any) -> int:

@@ -157,3 +157,30 @@ def test_a_batch_window_off_every_record_is_a_usage_error(roads: Path, tmp_path:
                             "--quiet"))
     assert "every one of the 1" in line and "--start" in line and "errors.csv" in line
     assert (out / "errors.csv").is_file()  # the record stays, resumable with --retry-errors
+
+
+# ------------------------------------------- response: work bounded before it starts
+def test_a_response_of_hours_is_refused_before_any_quadrature(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # 3000 wheels spread over 3 km ran for minutes unannounced; 10^4 x 10^3 for hours
+    import pitchroll.pavement.response as response
+
+    def no_quadrature(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the quadrature ran before the work was bounded")
+
+    monkeypatch.setattr(response, "_unit_fields", no_quadrature)
+    args = ["response", STRUCTURE, "--pressure", "7e5", "--radius", "0.15"]
+    far = [a for i in range(1000) for a in ("--wheel", f"{5 * i},0")]
+    points = [a for i in range(100) for a in ("--point", f"{i},0,0.1")]
+    line = one_error(invoke(*args, *far, *points))  # 100,000 pairs, nearly all far
+    assert "1000 wheels x 100 points" in line and "min here" in line and "limit" in line
+    many = [a for i in range(1100) for a in ("--point", f"0,0,{0.001 * (i + 1):.3f}")]
+    line = one_error(invoke(*args, *far, *many))
+    assert "wheel-point pairs" in line
+
+
+def test_a_response_of_near_points_still_runs() -> None:
+    r = invoke("response", STRUCTURE, "--pressure", "7e5", "--radius", "0.15", "--wheel", "0,0",
+               "--wheel", "0,0.34", *[a for i in range(200) for a in
+                                      ("--point", f"0,0.17,{0.005 * (i + 1):.3f}")])
+    assert r.exit_code == 0 and "warning" not in r.stderr, r.output

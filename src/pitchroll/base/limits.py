@@ -172,6 +172,22 @@ def _duration(seconds: float) -> str:
     return f"{seconds / 86400:.3g} days"
 
 
+def check_seconds(seconds: float, what: str, error: type[Exception] = OptionError) -> float:
+    """Refuse work estimated at more than :data:`MAX_WORK_SECONDS` [s] (or a non-finite
+    estimate) before it starts, and say an estimate above :data:`WORK_NOTE_SECONDS`: the
+    rule of :func:`check_work` for work that is not solves of a profile. `what` names the
+    run and its size (``"the response (3000 wheels x 1 points)"``). Returns the estimate."""
+    if not math.isfinite(seconds) or seconds > MAX_WORK_SECONDS:
+        raise error(f"{what} would take about {_duration(seconds)} here; the limit is "
+                    f"{_duration(MAX_WORK_SECONDS)} of work: use fewer or nearer points, or "
+                    "split the run")
+    if seconds > WORK_NOTE_SECONDS:
+        from pitchroll.base.warn import emit
+
+        emit(f"{what}: about {_duration(seconds)} of work")
+    return seconds
+
+
 def estimate_work(points: float, samples: float, solver: str, wheels: float = 2.0) -> float:
     """Estimated seconds of `points` solves of `samples` samples with `wheels` contacts
     (:data:`SOLVE_COST_S`; an unknown solver costs as ``spectral``)."""

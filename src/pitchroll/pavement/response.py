@@ -73,6 +73,13 @@ COMPONENTS = ("xx", "yy", "zz", "xy", "xz", "yz")
 #: Most wheels and points one call takes (memory stays bounded by chunking inside).
 MAX_WHEELS = 10_000
 MAX_POINTS = 1_000_000
+#: Most wheel-point pairs one call takes: the work is per pair (:func:`_check_cost`).
+MAX_PAIRS = 1_000_000
+#: Cost of one wheel-point pair [s], measured on the project's 2-core machines (issue 21):
+#: near the load (offset below :data:`_FAR_RADII` radii) the pairs share the quadrature of
+#: their band and depth; a far pair needs its band's many more panels on its own.
+_NEAR_PAIR_S, _FAR_PAIR_S = 2e-4, 4e-2
+_FAR_RADII = 20.0
 #: Largest coordinate of a point or wheel [m] (1000 km): beyond it differences of
 #: coordinates could overflow, and no pavement problem is that large.
 MAX_COORDINATE_M = 1.0e6
@@ -382,6 +389,24 @@ def axisymmetric_response(
     )
 
 
+def _check_cost(wheels: FArray, a: FArray, pts: FArray) -> None:
+    """Refuse, before any quadrature, more than :data:`MAX_PAIRS` wheel-point pairs or work
+    estimated at more than an hour (:func:`pitchroll.base.limits.check_seconds`): the far
+    pairs cost most (3000 wheels spread over 3 km took minutes, unannounced)."""
+    from pitchroll.base.limits import check_seconds
+
+    size = f"the response ({wheels.shape[0]} wheels x {pts.shape[0]} points)"
+    pairs = wheels.shape[0] * pts.shape[0]
+    if pairs > MAX_PAIRS:
+        raise OptionError(f"{size}: {pairs:.3g} wheel-point pairs; at most {MAX_PAIRS:.3g} "
+                          "in one run: use fewer wheels or points, or split the run")
+    far = 0
+    for i in range(wheels.shape[0]):  # one wheel at a time: memory of one row of offsets
+        r = np.hypot(pts[:, 0] - wheels[i, 0], pts[:, 1] - wheels[i, 1])
+        far += int(np.count_nonzero(r > _FAR_RADII * a[i]))
+    check_seconds((pairs - far) * _NEAR_PAIR_S + far * _FAR_PAIR_S, size)
+
+
 def layered_response(
     structure: Structure,
     wheels_xy_m: ArrayLike,
@@ -454,6 +479,7 @@ def layered_response(
     q = _per_wheel(pressure_Pa, n, "pressure")
     a = _per_wheel(radius_m, n, "radius")
     _check_loads(q, a)
+    _check_cost(wheels, a, pts)
     z = pts[:, 2]
     layers = _layers(structure, z, layer)
     stress = np.zeros((pts.shape[0], 6))

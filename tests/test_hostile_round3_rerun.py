@@ -184,3 +184,11 @@ def test_a_response_of_near_points_still_runs() -> None:
                "--wheel", "0,0.34", *[a for i in range(200) for a in
                                       ("--point", f"0,0.17,{0.005 * (i + 1):.3f}")])
     assert r.exit_code == 0 and "warning" not in r.stderr, r.output
+
+
+def test_a_set_index_of_non_ascii_digits_is_refused(roads: Path) -> None:
+    # 'axle.１' (a fullwidth one) was taken as axle 1: numbers are ASCII everywhere else
+    line = one_error(invoke("sweep", roads / "road.csv", "--vehicle", "single-unit-2axle",
+                            "--speed", "80", "--set", "axle.\uff11.suspension_stiffness=1e5",
+                            "--quiet"))
+    assert "there is no axle '\uff11'" in line

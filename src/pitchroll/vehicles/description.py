@@ -351,8 +351,9 @@ class WholeVehicle(_Table):
                 )
             table, index, name = parts
             rows = data[table]
-            if not index.isdigit() or not 1 <= int(index) <= len(rows):
-                shown = index if index.isdigit() else repr(index)
+            plain = index.isascii() and index.isdigit()  # not '１' nor '²': ASCII digits
+            if not plain or not 1 <= int(index) <= len(rows):
+                shown = index if plain else repr(index)
                 raise VehicleError(
                     f"vehicle: {key!r}: there is no {table} {shown} (1-{len(rows)})"
                 )

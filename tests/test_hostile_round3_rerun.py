@@ -192,3 +192,24 @@ def test_a_set_index_of_non_ascii_digits_is_refused(roads: Path) -> None:
                             "--speed", "80", "--set", "axle.\uff11.suspension_stiffness=1e5",
                             "--quiet"))
     assert "there is no axle '\uff11'" in line
+
+
+# ------------------------------------- a fleet's vehicle file: by the fleet, not by cwd
+def test_a_fleet_vehicle_missing_beside_the_fleet_is_not_taken_from_cwd(
+        roads: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # docs/fleets.md: relative to the fleet file's folder; a same-named file in the current
+    # folder was read instead (whatever it held)
+    (tmp_path / "v.toml").write_text(preset("seed-truck-axle").to_toml())
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    fleet = sub / "f.toml"
+    fleet.write_text('[fleet]\n[[fleet.vehicle]]\nvehicle = "v.toml"\nmodel = "axle"\n'
+                     "count = 1\nspeed_kmh = [80.0]\n")
+    monkeypatch.chdir(tmp_path)
+    line = one_error(invoke("fleet", roads / "road.csv", "--fleet", fleet, "--out",
+                            tmp_path / "o", "--quiet"))
+    assert "fleet.vehicle[1].vehicle" in line and str(sub / "v.toml") in line
+    assert "no such vehicle TOML file" in line and not (tmp_path / "o").exists()
+    (sub / "v.toml").write_text(preset("seed-truck-axle").to_toml())  # beside it: read
+    r = invoke("fleet", roads / "road.csv", "--fleet", fleet, "--out", tmp_path / "o", "-q")
+    assert r.exit_code == 0, r.output

@@ -560,9 +560,12 @@ def _load_vehicle(spec: str, base_dir: Path | None, where: str) -> tuple[Any, bo
     from pitchroll.vehicles.two_contact import PRESETS, load_vehicle
 
     path = Path(spec)
-    if base_dir is not None and not path.is_absolute() and os.path.lexists(base_dir / path):
-        path = base_dir / path
     preset = spec in PRESETS or spec in preset_names()
+    # a file relative to the fleet file's folder, never to wherever the command runs (a
+    # vehicle.toml missing there was taken from the current folder: issue 21)
+    if base_dir is not None and not path.is_absolute() and (
+            os.path.lexists(base_dir / path) or not preset):
+        path = base_dir / path
     try:
         # a FIFO, a device or a link to one is named as such (read_toml), not "no such file"
         if path.is_file() or (os.path.lexists(path) and not preset):
@@ -575,7 +578,10 @@ def _load_vehicle(spec: str, base_dir: Path | None, where: str) -> tuple[Any, bo
             return load_vehicle(spec), False
         if spec in preset_names():
             return load_whole_vehicle(spec), True
-        return load_vehicle(spec), False
+        # a file name: "no such vehicle TOML file", named where it was looked for; else the
+        # unknown preset, with the presets
+        looks_like_file = Path(spec).suffix != "" or "/" in spec or os.sep in spec
+        return load_vehicle(path if looks_like_file else spec), False
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else "not UTF-8"
         raise VehicleError(f"{where}.vehicle: {path}: not a valid TOML file ({first})") from None

@@ -213,3 +213,32 @@ def test_a_fleet_vehicle_missing_beside_the_fleet_is_not_taken_from_cwd(
     (sub / "v.toml").write_text(preset("seed-truck-axle").to_toml())  # beside it: read
     r = invoke("fleet", roads / "road.csv", "--fleet", fleet, "--out", tmp_path / "o", "-q")
     assert r.exit_code == 0, r.output
+
+
+# ------------------------------------------------- huge numbers in numeric options
+def test_analyze_spacing_of_1e300_is_one_line(roads: Path) -> None:
+    # spacing_m**2 overflowed in the model's assembly: OverflowError
+    line = one_error(invoke("analyze", roads / "one.csv", "--vehicle", "seed-truck-axle",
+                            "--model", "bicycle", "--speed", "80", "--spacing", "1e300"))
+    assert "--spacing" in line and "at most 100 m" in line
+
+
+def test_damage_structural_number_of_1e300_is_one_line(roads: Path) -> None:
+    # (SN + 1)^5.19 of AASHTO's Eq (D6) overflowed: OverflowError
+    line = one_error(invoke("damage", roads / "road.csv", "--vehicle", "single-unit-2axle",
+                            "--speed", "80", "--structural-number", "1e300"))
+    assert "structural number" in line and "(0, 20]" in line
+
+
+@pytest.mark.parametrize("args", [["--track-width", "1e300"], ["--seed", "\uff11"]])
+def test_synth_refuses_absurd_track_widths_and_non_ascii_seeds(tmp_path: Path,
+                                                               args: list[str]) -> None:
+    out = tmp_path / "s.csv"
+    line = one_error(invoke("synth", "--class", "C", "--length", "100", "--dx", "0.05",
+                            "--out", out, *args))
+    assert args[0] in line and not out.exists()
+
+
+def test_suspension_test_axle_of_non_ascii_digits_is_refused() -> None:
+    line = one_error(invoke("suspension-test", "single-unit-2axle", "--axle", "\uff11"))
+    assert "--axle" in line

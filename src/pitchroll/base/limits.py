@@ -85,8 +85,8 @@ MIN_SPEED_KMH = 0.5
 MAX_SPEED_KMH = 300.0
 #: Shortest contact spacing l of the bicycle (pitch) model [m], on the command line and in
 #: fleet files: the whole vehicle's closest axles (:data:`MIN_AXLE_SPACING_M`); closer, the two
-#: contacts' wheels would overlap. The longest is set by the profile (below half its length,
-#: checked where the profile is known).
+#: contacts' wheels would overlap. The longest is :data:`MAX_VEHICLE_LENGTH_M`, and below half
+#: the profile's length (checked where the profile is known).
 MIN_SPACING_M = MIN_AXLE_SPACING_M
 
 
@@ -114,10 +114,11 @@ def spacing_problem(spacing_m: float) -> str | None:
     spacing_m : float
         The contact spacing l [m].
     """
-    if isinstance(spacing_m, (int, float)) and MIN_SPACING_M <= spacing_m < math.inf:
+    if isinstance(spacing_m, (int, float)) and MIN_SPACING_M <= spacing_m <= \
+            MAX_VEHICLE_LENGTH_M:
         return None
     return (f"must be a contact spacing of at least {MIN_SPACING_M:g} m (closer, the two "
-            "wheels would overlap)")
+            f"wheels would overlap) and at most {MAX_VEHICLE_LENGTH_M:g} m (the longest vehicle)")
 
 
 # ------------------------------------------------------------------ the cost of a run

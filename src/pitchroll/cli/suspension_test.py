@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import click
 
+from pitchroll.base.numbers import Count
 from pitchroll.cli._common import emit_json, handle_errors
 
 
 @click.command("suspension-test")
 @click.argument("vehicle")
-@click.option("--axle", type=int, default=None, metavar="N",
+@click.option("--axle", type=Count(0), default=None, metavar="N",
               help="Axle to test, 1-based.  [default: every axle with its own suspension or "
                    "group, one test per suspension]")
 @click.option("--json", "as_json", is_flag=True, help="One JSON object (a list of tests).")

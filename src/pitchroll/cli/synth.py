@@ -77,6 +77,13 @@ def command(
     length_m = parse_number(length, "--length", positive=True)
     dx_m = parse_number(dx, "--dx", positive=True)
     width_m = parse_number(track_width, "--track-width", positive=True)
+    if width_m is not None:  # the wheel paths of a vehicle (vehicles.description)
+        from pitchroll.vehicles.description import PLAUSIBLE_RANGES
+
+        low_m, high_m, _ = PLAUSIBLE_RANGES["vehicle"]["track_width"]
+        if not low_m <= width_m <= high_m:
+            fail(f"--track-width: got {track_width!r} m; allowed: {low_m:g}-{high_m:g} m "
+                 "(the wheel paths of a vehicle)")
     assert length_m is not None and dx_m is not None
     # before anything is allocated (length / dx may even overflow to inf)
     check_samples(length_m / dx_m + 1, f"--length {length_m:g} m at --dx {dx_m:g} m", OptionError)
@@ -87,10 +94,10 @@ def command(
         )
     seed_value: int | None = None
     if seed is not None:
-        try:
-            seed_value = int(seed)
-        except ValueError:
+        text = seed.strip()
+        if not (text.isascii() and text.isdigit()):  # not '１', '1_0' nor '-1'
             fail(f"--seed: got {seed!r}; allowed: a non-negative integer")
+        seed_value = int(text)
         if seed_value is not None and seed_value < 0:
             fail(f"--seed: got {seed!r}; allowed: a non-negative integer")
     from pitchroll.road.io.text import UNIT_FACTORS

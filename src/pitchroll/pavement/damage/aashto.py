@@ -59,6 +59,9 @@ AXLE_CODES: dict[str, int] = {"single": 1, "tandem": 2, "triple": 3}
 STANDARD_AXLE_N = 18.0 * KIP_N
 #: Defaults for the LEF: structural number [-] and terminal serviceability [-].
 DEFAULT_STRUCTURAL_NUMBER = 5.0
+#: Largest structural number accepted [-]: the Guide's LEF tables (Appendix D) cover SN 1-6
+#: and the thickest pavements reach about 10; far above it (SN + 1)^5.19 of Eq (D6) overflows.
+MAX_STRUCTURAL_NUMBER = 20.0
 DEFAULT_TERMINAL_SERVICEABILITY = 2.5
 
 
@@ -103,8 +106,9 @@ def aashto_lef(
         raise OptionError(f"unknown axle type '{axle}'; allowed: {', '.join(AXLE_CODES)}")
     sn = float(structural_number)
     pt = float(terminal_serviceability)
-    if not (math.isfinite(sn) and sn > 0):
-        raise OptionError(f"structural number SN must be > 0, got {structural_number!r}")
+    if not (math.isfinite(sn) and 0 < sn <= MAX_STRUCTURAL_NUMBER):
+        raise OptionError(f"structural number SN must lie in (0, {MAX_STRUCTURAL_NUMBER:g}] "
+                          f"(the Guide's tables: 1-6), got {structural_number!r}")
     if not (math.isfinite(pt) and 1.5 <= pt < 4.2):
         raise OptionError(
             f"terminal serviceability p_t must lie in [1.5, 4.2), got {terminal_serviceability!r}"

@@ -242,3 +242,45 @@ def test_synth_refuses_absurd_track_widths_and_non_ascii_seeds(tmp_path: Path,
 def test_suspension_test_axle_of_non_ascii_digits_is_refused() -> None:
     line = one_error(invoke("suspension-test", "single-unit-2axle", "--axle", "\uff11"))
     assert "--axle" in line
+
+
+# ------------------------------------ Ctrl-C where Python would print and carry on
+_BOOM = '''
+import signal, sys, time
+import click
+from pitchroll.cli import main, run
+from pitchroll.cli._common import handle_errors
+
+@main.command("boom")
+@handle_errors
+def boom() -> None:
+    class Dying:
+        def __del__(self) -> None:  # a Ctrl-C landing in a finaliser or a GC callback
+            raise KeyboardInterrupt
+    Dying()
+    time.sleep(0.2)
+    print("carried on")
+
+sys.argv = ["pitchroll", "boom"]
+try:
+    run()
+finally:
+    print("after:", signal.getsignal(signal.SIGINT) == signal.SIG_IGN, file=sys.stderr)
+'''
+
+
+def test_an_interrupt_in_a_finaliser_is_the_commands_one_line(tmp_path: Path) -> None:
+    # Python printed "Exception ignored in ... KeyboardInterrupt" with a traceback and went
+    # on (the fleet finished, exit 0); a Ctrl-C in the shutdown ended it with status 130
+    import subprocess
+    import sys
+
+    script = tmp_path / "boom.py"
+    script.write_text(_BOOM)
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1] / "src"))
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          env=env, timeout=120)
+    assert done.returncode == 130, done.stderr
+    assert "carried on" not in done.stdout and "Traceback" not in done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert lines == ["pitchroll: interrupted", "after: True"], done.stderr

@@ -1,6 +1,6 @@
 """``python -m pitchroll``: the command line."""
 
-from pitchroll.cli import main
+from pitchroll.cli import run
 
 if __name__ == "__main__":
-    main()
+    run()

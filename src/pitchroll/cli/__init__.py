@@ -65,6 +65,12 @@ class _Group(click.Group):
         run = super().main
         if not standalone_mode:
             return run(args, prog_name, complete_var, standalone_mode=False, **extra)
+        return self._standalone(run, args, prog_name, complete_var, **extra)
+
+    def _standalone(self, run: Any, args: Any, prog_name: str | None,
+                    complete_var: str | None, **extra: Any) -> Any:
+        previous_hook = sys.unraisablehook
+        sys.unraisablehook = _interrupt_not_ignored
         try:
             code = run(args, prog_name, complete_var, standalone_mode=False, **extra)
             sys.stdout.flush()  # a reader gone shows here, not in Python's flush at exit
@@ -86,7 +92,40 @@ class _Group(click.Group):
         except click.Abort:
             click.echo("pitchroll: aborted", err=True)
             sys.exit(130)
+        finally:
+            sys.unraisablehook = previous_hook
         sys.exit(code if isinstance(code, int) else 0)
+
+
+def _interrupt_not_ignored(unraisable: Any) -> None:
+    """A Ctrl-C that lands in a garbage-collector callback or a ``__del__`` is "ignored" by
+    Python, which prints its traceback and carries on: raised again at once instead, where the
+    command can say it in one line (handle_errors)."""
+    if unraisable.exc_type is not None and issubclass(unraisable.exc_type, KeyboardInterrupt):
+        # sent again from another thread, a moment later, so that it lands after this hook,
+        # in the command's code (raised here, it would be "ignored" again)
+        threading.Thread(target=_interrupt_again, daemon=True).start()
+        return
+    sys.__unraisablehook__(unraisable)
+
+
+def _interrupt_again() -> None:
+    import time
+
+    time.sleep(0.05)
+    os.kill(os.getpid(), signal.SIGINT)
+
+
+def run() -> None:
+    """The program (``pitchroll``, ``python -m pitchroll``): :func:`main`, then Ctrl-C ignored
+    while Python shuts down. The command is done and has said so; an interrupt in the
+    interpreter's shutdown printed a traceback ("Exception ignored in ...") or ended the
+    process silently with status 130 (issue 21)."""
+    try:
+        main()
+    finally:
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def command_modules() -> dict[str, click.Command]:

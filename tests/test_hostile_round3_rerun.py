@@ -284,3 +284,17 @@ def test_an_interrupt_in_a_finaliser_is_the_commands_one_line(tmp_path: Path) ->
     assert "carried on" not in done.stdout and "Traceback" not in done.stderr
     lines = done.stderr.strip().splitlines()
     assert lines == ["pitchroll: interrupted", "after: True"], done.stderr
+
+
+@pytest.mark.parametrize("segment", ["1e300", "1e-300"])
+def test_iri_segment_refused_without_the_readings_warnings(segment: str) -> None:
+    # the bundled profile's spike warning came first: two lines for one bad --segment
+    profile = Path(str(DATA.joinpath("michalsorel_profile_1.txt")))
+    line = one_error(invoke("iri", profile, "--segment", segment))
+    assert "--segment" in line or "segment" in line
+
+
+def test_iri_warnings_still_said_when_it_succeeds() -> None:
+    profile = Path(str(DATA.joinpath("michalsorel_profile_1.txt")))
+    r = invoke("iri", profile, "--segment", "100")
+    assert r.exit_code == 0 and "pitchroll: warning:" in r.stderr and "spike" in r.stderr

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import math
 import re
 import sys
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
 import click
@@ -93,6 +94,19 @@ def note_inputs(params: dict[str, Any]) -> None:
                         note_input(item)
                 except (OSError, ValueError):  # a name the system cannot look up
                     continue
+
+
+@contextlib.contextmanager
+def held_warnings() -> Iterator[None]:
+    """Hold the warnings of a quick step that may still end in a usage error (reading a
+    profile, then checking an option against it): said once the step succeeds, dropped when
+    it fails, so that bad input stays one ``pitchroll: error:`` line (issue 21: a spike
+    warning came before ``--segment`` was refused)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield
+    for w in caught:
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 
 
 def _interrupted(exc: BaseException) -> bool:

@@ -6,10 +6,12 @@ import math
 
 import click
 
+from pitchroll.base.files import quoted
 from pitchroll.cli._common import (
     emit_json,
     fail,
     handle_errors,
+    held_warnings,
     profile_options,
     read_profile_file,
 )
@@ -63,15 +65,16 @@ def command(
     chainage window every command takes), by default at the record's start.
     """
     segment_m = parse_number(segment, "--segment", positive=True)
-    road = read_profile_file(profile, units)
-    if segment_m is not None and segment_m < road.dx_m * (1 - 1e-9):
-        fail(
-            f"--segment: got {segment!r} m, shorter than the spacing {road.dx_m:g} m of "
-            f"{profile}; allowed: >= {road.dx_m:g} m"
-        )
     from pitchroll.road.iri import iri
 
-    result = iri(road, segment_m, convention="ltpp" if ltpp else "astm")
+    with held_warnings():  # the reading's warnings (spikes) only if --segment fits the road
+        road = read_profile_file(profile, units)
+        if segment_m is not None and segment_m < road.dx_m * (1 - 1e-9):
+            fail(
+                f"--segment: got {segment!r} m, shorter than the spacing {road.dx_m:g} m of "
+                f"{quoted(profile)}; allowed: >= {road.dx_m:g} m"
+            )
+        result = iri(road, segment_m, convention="ltpp" if ltpp else "astm")
     if as_json:
         emit_json(result.as_dict())
         return

@@ -298,3 +298,24 @@ def test_iri_warnings_still_said_when_it_succeeds() -> None:
     profile = Path(str(DATA.joinpath("michalsorel_profile_1.txt")))
     r = invoke("iri", profile, "--segment", "100")
     assert r.exit_code == 0 and "pitchroll: warning:" in r.stderr and "spike" in r.stderr
+
+
+def test_wim_at_outside_the_covered_road_is_one_line(roads: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    # --at on the record but beyond where every vehicle runs is known after the solve; the
+    # solve's warnings (lift-off) came first: two lines
+    import pitchroll.pavement.fleet.cases as cases
+    import pitchroll.pavement.wim as wim
+    from pitchroll.base.errors import OptionError
+    from pitchroll.base.warn import emit
+
+    def warned_run(*args: object, **kwargs: object) -> None:
+        emit("the wheels leave the road in 1 of 13 fleet cases")
+
+    def refused(*args: object, **kwargs: object) -> None:
+        raise OptionError("--at 115 m lies outside the road positions every vehicle covers")
+
+    monkeypatch.setattr(cases, "run_fleet", warned_run)
+    monkeypatch.setattr(wim, "wim_assessment", refused)
+    line = one_error(invoke("wim", roads / "one.csv", "--at", "115"))
+    assert "--at 115" in line

@@ -9,6 +9,7 @@ from pitchroll.base.numbers import NUMBER
 from pitchroll.cli._common import (
     emit_json,
     handle_errors,
+    held_warnings,
     profile_options,
     progress_bars,
     quiet_option,
@@ -75,10 +76,13 @@ def command(profile: str, at_m: float | None, fleet_path: str | None, half_width
     fleet = fleet_for(fleet_path, [road])
     # an output onto an input (the profile, the fleet, its vehicles): refused before solving
     check_outputs([("--out", out_path), ("--plot", plot_path)], [profile, fleet_path or profile])
-    with progress_bars(quiet):
-        run = run_fleet(road, fleet, boundary=boundary, footprint_m=footprint_from_context(),
-                        workers=workers)
-    assessment = wim.wim_assessment(run, at_m, half_width_m)
+    # the fleet's warnings (lift-off) held until --at is known to lie where every vehicle
+    # runs: a refused --at is one line
+    with held_warnings():
+        with progress_bars(quiet):
+            run = run_fleet(road, fleet, boundary=boundary,
+                            footprint_m=footprint_from_context(), workers=workers)
+        assessment = wim.wim_assessment(run, at_m, half_width_m)
     if assessment.clipped:
         from pitchroll.base.warn import emit
 

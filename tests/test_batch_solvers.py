@@ -52,8 +52,7 @@ def test_a_linearised_row_is_analyzes_answer(tmp_path: Path) -> None:
     done = invoke("batch", MEASURED, *LEAF, "--out", spectral, "-q")
     # every file failed: a usage error naming the first failure, the folder its record
     assert done.exit_code == 2 and "linearised" in done.stderr, done.output
-    errors = pd.read_csv(spectral / "errors.csv")
-    assert len(errors) == 1 and "linearised" in errors["error"].iloc[0]
+    assert not spectral.exists()  # a folder of this run only, holding nothing but the error
 
 
 def test_the_batch_solvers_are_solvers_of_analyze() -> None:

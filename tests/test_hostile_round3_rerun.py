@@ -155,8 +155,12 @@ def test_a_batch_window_off_every_record_is_a_usage_error(roads: Path, tmp_path:
             if kind == "vehicle" else ["--fleet", DATA.joinpath("fleets/example.toml")])
     line = one_error(invoke("batch", roads / "road.csv", *what, "--out", out, "--start", "1e5",
                             "--quiet"))
-    assert "every one of the 1" in line and "--start" in line and "errors.csv" in line
-    assert (out / "errors.csv").is_file()  # the record stays, resumable with --retry-errors
+    assert "every one of the 1" in line and "--start" in line and "nothing was kept" in line
+    assert not out.exists()  # a folder of this run only: bad input writes nothing
+    out.mkdir()  # an earlier (here: empty) folder stays, errors.csv its record
+    line = one_error(invoke("batch", roads / "road.csv", *what, "--out", out, "--start", "1e5",
+                            "--quiet"))
+    assert "errors.csv lists why" in line and (out / "errors.csv").is_file()
 
 
 # ------------------------------------------- response: work bounded before it starts

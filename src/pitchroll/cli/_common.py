@@ -663,15 +663,17 @@ def say_interrupted(summary: Any, outdir: str, unit: str = "files") -> None:
     sys.exit(130)
 
 
-def say_failed(summary: Any, unit: str = "profiles") -> None:
+def say_failed(summary: Any, unit: str = "profiles", *, created: bool = False) -> None:
     """A usage error (exit status 2) when every file of a batch folder failed (a window off
     every record, a vehicle that fits no road), naming the first failure: not a silent exit
-    status 0 under --quiet. Some failed: the summary line says how many. The folder stays:
-    errors.csv is the record, --retry-errors analyses them again."""
+    status 0 under --quiet. Some failed: the summary line says how many. A folder this run
+    created (`created`) holds nothing but those errors and is removed, as for any other
+    bad input; an earlier folder stays, its errors.csv the record (--retry-errors)."""
     if not summary.n_errors or summary.n_results:
         return
     import csv
     import os
+    import shutil
 
     from pitchroll.base.errors import OptionError
     from pitchroll.base.files import quoted
@@ -684,9 +686,11 @@ def say_failed(summary: Any, unit: str = "profiles") -> None:
             first = " ".join(str((row or {}).get("error", "")).split())
     except (OSError, UnicodeError, csv.Error):
         pass
+    if created:
+        shutil.rmtree(summary.outdir, ignore_errors=True)
     raise OptionError(f"{quoted(summary.outdir)}: every one of the {summary.n_errors} {unit} "
                       "failed" + (f", the first: {first}" if first else "")
-                      + "; errors.csv lists why")
+                      + ("; nothing was kept" if created else "; errors.csv lists why"))
 
 
 def say_report_notes(notes: list[str], where: str) -> None:

@@ -140,6 +140,9 @@ def command(
     def count(summary: runner.BatchSummary) -> None:
         running[:] = [summary]
 
+    import os
+
+    created = not os.path.lexists(outdir)  # a folder of this run only: removed if it fails
     try:
         with cluster.quiet_command(), progress_bars(quiet):  # no teardown chatter
             summary = runner.run_batch(
@@ -153,13 +156,13 @@ def command(
     except KeyboardInterrupt:
         say_interrupted(running[0] if running else None, outdir)
     try:
-        _report(summary, model, spacing, speed, boundary, solver, quiet)
+        _report(summary, model, spacing, speed, boundary, solver, quiet, created)
     except KeyboardInterrupt:  # everything is written: the summary lines were cut short
         say_interrupted(summary, outdir)
 
 
 def _report(summary: Any, model: str, spacing: float | None, speed: float, boundary: str,
-            solver: str, quiet: bool) -> None:
+            solver: str, quiet: bool, created: bool = False) -> None:
     """The summary line and the warnings about the folder, after the run."""
     if not quiet:
         click.echo(
@@ -184,7 +187,7 @@ def _report(summary: Any, model: str, spacing: float | None, speed: float, bound
                    err=True)
     _say_lift_off(summary, solver)
     _say_warnings(summary)
-    say_failed(summary)
+    say_failed(summary, created=created)
 
 
 def _say_warnings(summary: Any) -> None:

@@ -84,6 +84,9 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
     def count(summary: Any) -> None:
         running[:] = [summary]
 
+    import os
+
+    created = not os.path.lexists(outdir)  # a folder of this run only: removed if it fails
     try:
         with progress_bars(quiet):
             summary = runner.run_fleet_batch(
@@ -95,12 +98,13 @@ def run(ctx: click.Context, inputs: tuple[str, ...], fleet_path: str, outdir: st
     except KeyboardInterrupt:
         say_interrupted(running[0] if running else None, outdir, "sections")
     try:
-        _report(summary, params, boundary, quiet)
+        _report(summary, params, boundary, quiet, created)
     except KeyboardInterrupt:  # everything is written: the summary lines were cut short
         say_interrupted(summary, outdir, "sections")
 
 
-def _report(summary: Any, params: Any, boundary: str, quiet: bool) -> None:
+def _report(summary: Any, params: Any, boundary: str, quiet: bool,
+            created: bool = False) -> None:
     """The summary lines and the warnings about the folder, after the run."""
     from pitchroll.base.warn import emit
     from pitchroll.cli._common import say_failed
@@ -129,7 +133,7 @@ def _report(summary: Any, params: Any, boundary: str, quiet: bool) -> None:
     if warned:
         emit(f"{summary.outdir}: {warned} of {summary.n_results} sections have warnings "
              "(the warnings column of fleet.csv)")
-    say_failed(summary, "sections")
+    say_failed(summary, "sections", created=created)
 
 
 def _sections_with_warnings(outdir: Any) -> int:

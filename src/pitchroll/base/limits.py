@@ -85,8 +85,8 @@ MIN_SPEED_KMH = 0.5
 MAX_SPEED_KMH = 300.0
 #: Shortest contact spacing l of the bicycle (pitch) model [m], on the command line and in
 #: fleet files: the whole vehicle's closest axles (:data:`MIN_AXLE_SPACING_M`); closer, the two
-#: contacts' wheels would overlap. The longest is set by the profile (below half its length,
-#: checked where the profile is known).
+#: contacts' wheels would overlap. The longest is :data:`MAX_VEHICLE_LENGTH_M`, and below half
+#: the profile's length (checked where the profile is known).
 MIN_SPACING_M = MIN_AXLE_SPACING_M
 
 
@@ -114,10 +114,11 @@ def spacing_problem(spacing_m: float) -> str | None:
     spacing_m : float
         The contact spacing l [m].
     """
-    if isinstance(spacing_m, (int, float)) and MIN_SPACING_M <= spacing_m < math.inf:
+    if isinstance(spacing_m, (int, float)) and MIN_SPACING_M <= spacing_m <= \
+            MAX_VEHICLE_LENGTH_M:
         return None
     return (f"must be a contact spacing of at least {MIN_SPACING_M:g} m (closer, the two "
-            "wheels would overlap)")
+            f"wheels would overlap) and at most {MAX_VEHICLE_LENGTH_M:g} m (the longest vehicle)")
 
 
 # ------------------------------------------------------------------ the cost of a run
@@ -170,6 +171,22 @@ def _duration(seconds: float) -> str:
     if seconds < 2 * 86400:
         return f"{seconds / 3600:.3g} h"
     return f"{seconds / 86400:.3g} days"
+
+
+def check_seconds(seconds: float, what: str, error: type[Exception] = OptionError) -> float:
+    """Refuse work estimated at more than :data:`MAX_WORK_SECONDS` [s] (or a non-finite
+    estimate) before it starts, and say an estimate above :data:`WORK_NOTE_SECONDS`: the
+    rule of :func:`check_work` for work that is not solves of a profile. `what` names the
+    run and its size (``"the response (3000 wheels x 1 points)"``). Returns the estimate."""
+    if not math.isfinite(seconds) or seconds > MAX_WORK_SECONDS:
+        raise error(f"{what} would take about {_duration(seconds)} here; the limit is "
+                    f"{_duration(MAX_WORK_SECONDS)} of work: use fewer or nearer points, or "
+                    "split the run")
+    if seconds > WORK_NOTE_SECONDS:
+        from pitchroll.base.warn import emit
+
+        emit(f"{what}: about {_duration(seconds)} of work")
+    return seconds
 
 
 def estimate_work(points: float, samples: float, solver: str, wheels: float = 2.0) -> float:

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import math
 import re
 import sys
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
 import click
@@ -93,6 +94,19 @@ def note_inputs(params: dict[str, Any]) -> None:
                         note_input(item)
                 except (OSError, ValueError):  # a name the system cannot look up
                     continue
+
+
+@contextlib.contextmanager
+def held_warnings() -> Iterator[None]:
+    """Hold the warnings of a quick step that may still end in a usage error (reading a
+    profile, then checking an option against it): said once the step succeeds, dropped when
+    it fails, so that bad input stays one ``pitchroll: error:`` line (issue 21: a spike
+    warning came before ``--segment`` was refused)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield
+    for w in caught:
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 
 
 def _interrupted(exc: BaseException) -> bool:
@@ -647,6 +661,36 @@ def say_interrupted(summary: Any, outdir: str, unit: str = "files") -> None:
                 f"{summary.n_todo - summary.n_done}")
     click.echo(f"pitchroll: {text}", err=True)
     sys.exit(130)
+
+
+def say_failed(summary: Any, unit: str = "profiles", *, created: bool = False) -> None:
+    """A usage error (exit status 2) when every file of a batch folder failed (a window off
+    every record, a vehicle that fits no road), naming the first failure: not a silent exit
+    status 0 under --quiet. Some failed: the summary line says how many. A folder this run
+    created (`created`) holds nothing but those errors and is removed, as for any other
+    bad input; an earlier folder stays, its errors.csv the record (--retry-errors)."""
+    if not summary.n_errors or summary.n_results:
+        return
+    import csv
+    import os
+    import shutil
+
+    from pitchroll.base.errors import OptionError
+    from pitchroll.base.files import quoted
+
+    first = ""
+    try:
+        with open(os.path.join(summary.outdir, "errors.csv"), newline="",
+                  encoding="utf-8") as fh:
+            row = next(csv.DictReader(fh), None)
+            first = " ".join(str((row or {}).get("error", "")).split())
+    except (OSError, UnicodeError, csv.Error):
+        pass
+    if created:
+        shutil.rmtree(summary.outdir, ignore_errors=True)
+    raise OptionError(f"{quoted(summary.outdir)}: every one of the {summary.n_errors} {unit} "
+                      "failed" + (f", the first: {first}" if first else "")
+                      + ("; nothing was kept" if created else "; errors.csv lists why"))
 
 
 def say_report_notes(notes: list[str], where: str) -> None:

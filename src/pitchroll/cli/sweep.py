@@ -89,8 +89,11 @@ def command(
     """
     from pitchroll.base.errors import OptionError
     from pitchroll.base.files import check_outputs
+    from pitchroll.base.memory import keep_freed_blocks
     from pitchroll.runs.sweep import range_values, run_sweep
     from pitchroll.vehicles.loading import resolve_model
+
+    keep_freed_blocks()  # a sweep's blocks made and freed again and again (base.memory)
 
     if speeds_spec is not None and speed_kmh is not None:  # which one was meant?
         raise OptionError("--speed and --speeds: give one (--speeds V1,V2,... holds every "

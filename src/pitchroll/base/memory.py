@@ -59,10 +59,12 @@ def keep_freed_blocks() -> bool:
     :data:`BLOCK_TRIM_THRESHOLD_BYTES` of freed heap kept, the 100-value sweep of
     ``benchmarks/bench_sweep.py`` took 40,000 page faults instead of 96,000 and 0.55-0.59 s
     instead of 0.65-0.68 s (best and median of 8 whole processes, 22 Dec 2026), its peak
-    190 to 197 MiB. Not for ``analyze``: at 2^20 samples its arrays pass the threshold, the
-    fixed setting (glibc's own adapts) made its lead-in run fault twice as often and 10 %
-    slower. Both settings at once, always: fixing one alone turns glibc's adaptive threshold
-    off and every block is a fresh mapping again (twice the faults, measured).
+    190 to 197 MiB. Not for the lead-in boundary, whose blocks of spectra (30 MiB at 2^18
+    samples) pass the threshold: fixed (glibc's own adapts) it faulted twice as often and
+    took 2.29 s against 1.86 s; nor for ``analyze``, whose arrays pass it at 2^20 samples
+    (its lead-in run faulted twice as often and ran 10 % slower). Both settings at once,
+    always: fixing one alone turns glibc's adaptive threshold off and every block is a
+    fresh mapping again (twice the faults, measured).
 
     Examples
     --------

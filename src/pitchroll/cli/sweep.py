@@ -93,7 +93,8 @@ def command(
     from pitchroll.runs.sweep import range_values, run_sweep
     from pitchroll.vehicles.loading import resolve_model
 
-    keep_freed_blocks()  # a sweep's blocks made and freed again and again (base.memory)
+    if boundary != "lead-in":  # a periodic sweep's few-MiB blocks, made and freed again
+        keep_freed_blocks()  # and again (base.memory; lead-in's larger ones: glibc's own)
 
     if speeds_spec is not None and speed_kmh is not None:  # which one was meant?
         raise OptionError("--speed and --speeds: give one (--speeds V1,V2,... holds every "

@@ -229,9 +229,14 @@ def test_model_needs(tmp_path: Path, michalsorel_path: Path) -> None:
     code, out, err = run(["analyze", str(michalsorel_path), "--model", "quarter",
                           "--speed", "80", "--beta", "0.1"])
     assert_clean_failure(code, out, err, "--beta does not apply")
+    # a spacing within the vehicles' (at most 100 m) but over half of a 120 m profile
+    short = two_track_csv(tmp_path / "short.csv", n=1200, dx=0.1)
+    code, out, err = run(["analyze", str(short), "--model", "bicycle",
+                          "--speed", "80", "--spacing", "90"])
+    assert_clean_failure(code, out, err, "half the profile")
     code, out, err = run(["analyze", str(michalsorel_path), "--model", "bicycle",
                           "--speed", "80", "--spacing", "400"])
-    assert_clean_failure(code, out, err, "half the profile")
+    assert_clean_failure(code, out, err, "at most 100 m")
     code, out, err = run(["analyze", str(michalsorel_path), "--model", "quarter",
                           "--speed", "80", "--boundary", "lead-in", "--lead-in", "600"])
     assert_clean_failure(code, out, err, "lead-in")

@@ -28,8 +28,12 @@ CArray = NDArray[np.complex128]
 #: parameter sets of a sweep solved together on the periodic boundaries (one at a time for
 #: long profiles, where batching them measured slower: its working set leaves the cache).
 LIFT_CHECK_ELEMENTS = 1 << 20
-#: Wheels checked at once by :func:`_lift_off` at most (one thread and one history each).
-LIFT_CHECK_THREADS = 4
+#: Wheels checked at once by :func:`_lift_off` at most (one thread and one history each):
+#: one. Each transform at once holds its history and numpy's scratch (about 1.4 x the sample
+#: bytes): two at once took read+vehicle's peak from 5.55 to 7.0 x the sample bytes at 2^20
+#: samples (benchmarks/bench_memory.py, its bound 6 x) for 4 % of analyze's time (86.3
+#: against 89.8 ms, benchmarks/bench_vehicle.py, 22 Dec 2026).
+LIFT_CHECK_THREADS = 1
 #: Frequencies per block of :func:`_periodic_pass` for one parameter set (its working set,
 #: a few arrays of wheels x block, stays in a core's cache: measured fastest).
 PASS_BLOCK = 2048
@@ -182,9 +186,10 @@ def _lift_off(spectra32: Sequence[NDArray[np.complexfloating[Any, Any]]]
     :func:`pitchroll.vehicles.tire.lift_off_fraction` without widening the samples.
 
     Wheel by wheel (the same transforms as all at once, bit for bit), up to
-    :data:`LIFT_CHECK_THREADS` wheels at once on the cores: the working set is a few
-    single-precision histories, not every wheel's, and none for a wheel whose spectrum
-    bounds its force below the static load (:func:`pitchroll.solvers.realfft.lift_off_shares`).
+    :data:`LIFT_CHECK_THREADS` wheels at once on the cores (one: memory, measured): the
+    working set is a single-precision history, not every wheel's, and none for a wheel
+    whose spectrum bounds its force below the static load
+    (:func:`pitchroll.solvers.realfft.lift_off_shares`).
     `spectra32`: one spectrum per wheel, (n_wheels, F) or a list of (F,).
     """
     import os

@@ -28,12 +28,6 @@ CArray = NDArray[np.complex128]
 #: parameter sets of a sweep solved together on the periodic boundaries (one at a time for
 #: long profiles, where batching them measured slower: its working set leaves the cache).
 LIFT_CHECK_ELEMENTS = 1 << 20
-#: Wheels checked at once by :func:`_lift_off` at most (one thread and one history each):
-#: one. Each transform at once holds its history and numpy's scratch (about 1.4 x the sample
-#: bytes): two at once took read+vehicle's peak from 5.55 to 7.0 x the sample bytes at 2^20
-#: samples (benchmarks/bench_memory.py, its bound 6 x) for 4 % of analyze's time (86.3
-#: against 89.8 ms, benchmarks/bench_vehicle.py, 22 Dec 2026).
-LIFT_CHECK_THREADS = 1
 #: Frequencies per block of :func:`_periodic_pass` for one parameter set (its working set,
 #: a few arrays of wheels x block, stays in a core's cache: measured fastest).
 PASS_BLOCK = 2048
@@ -185,33 +179,22 @@ def _lift_off(spectra32: Sequence[NDArray[np.complexfloating[Any, Any]]]
     single precision (ample to tell a total load <= 0: a relative error of 1e-7), as
     :func:`pitchroll.vehicles.tire.lift_off_fraction` without widening the samples.
 
-    Wheel by wheel (the same transforms as all at once, bit for bit), up to
-    :data:`LIFT_CHECK_THREADS` wheels at once on the cores (one: memory, measured): the
-    working set is a single-precision history, not every wheel's, and none for a wheel
+    Wheel by wheel, one at a time (the same transforms as all at once, bit for bit): the
+    working set is one single-precision history, not every wheel's, and none for a wheel
     whose spectrum bounds its force below the static load
-    (:func:`pitchroll.solvers.realfft.lift_off_shares`).
+    (:func:`pitchroll.solvers.realfft.lift_off_shares`). Not on several threads: each
+    transform at once holds its history and numpy's scratch (about 1.4 x the sample bytes);
+    two at once took read+vehicle's peak from 5.55 to 7.0 x the sample bytes at 2^20
+    samples (benchmarks/bench_memory.py, its bound 6 x) for 4 % of analyze's time (86.3
+    against 89.8 ms, benchmarks/bench_vehicle.py, 22 Dec 2026).
     `spectra32`: one spectrum per wheel, (n_wheels, F) or a list of (F,).
     """
-    import os
-
     from pitchroll.solvers.realfft import lift_off_shares
 
     lift = np.zeros(len(spectra32))
     start = np.array([first])
-
-    def wheel(w: int) -> None:  # (double precision rows: rounded one by one)
+    for w in range(len(spectra32)):  # (double precision rows: rounded one by one)
         # no transform where the spectrum's bound rules lift-off out (issue 21)
         lift[w] = lift_off_shares(spectra32[w][None], n_fft, start, n_data,
                                   static_N[w : w + 1])[0]
-
-    workers = min(os.cpu_count() or 1, len(spectra32), LIFT_CHECK_THREADS)
-    if workers <= 1:
-        for w in range(len(spectra32)):
-            wheel(w)
-    else:  # a few wheels at once, on the cores (numpy's transforms release the GIL)
-        from concurrent.futures import ThreadPoolExecutor
-
-        with ThreadPoolExecutor(workers) as pool:
-            for done in [pool.submit(wheel, w) for w in range(len(spectra32))]:
-                done.result()
     return lift

@@ -18,6 +18,10 @@ busy machine inflates less):
   Df + i w Ef``) as an alternative to the structured solve: its time on the 3-D truck, and
   on every preset its eigenvector condition number, closest eigenvalue pair and agreement
   with the direct solve (it is not used by the library: see the figures);
+- the pass compiled with numba (``benchmarks/compiled_pass.py``, not used by the library):
+  ``analyze`` with it against ``lsim`` and against the library's ``analyze`` in alternation,
+  its agreement with the library, and what loading the compiler costs a process (wall time
+  and peak memory of whole ``pitchroll analyze`` processes with and without it);
 - the transform lengths: the closed loop's length against a 5-smooth one just below it;
 - a 100-value stiffness sweep (axle 3) through ``multibody.sweep_points`` (one conditioning
   and road spectrum, shared wheel inputs, no body outputs) against 100 single ``analyze``
@@ -116,6 +120,86 @@ def cli(args: list[str]) -> float:
     return time.perf_counter() - t0
 
 
+#: A whole ``pitchroll analyze`` process, optionally with the compiled pass, that reports
+#: its peak resident memory [KiB] on stderr (the kernel's VmHWM: ``ru_maxrss`` would hold
+#: the benchmark's own peak across the fork).
+RUNNER = """
+import atexit, sys
+
+def peak():
+    with open("/proc/self/status") as f:
+        hwm = [line.split()[1] for line in f if line.startswith("VmHWM")]
+    print("maxrss", hwm[0], file=sys.stderr)
+
+atexit.register(peak)
+if sys.argv[1] == "compiled":
+    sys.path.insert(0, sys.argv[2])
+    import compiled_pass
+    from pitchroll.solvers import multibody
+    multibody._periodic_pass = compiled_pass.periodic_pass
+from pitchroll.cli import run
+sys.argv = ["pitchroll", "analyze", *sys.argv[3:], "--json"]
+run()
+"""
+
+
+def process_cost(path: Path, compiled: bool) -> tuple[float, float]:
+    """Wall time [s] and peak resident memory [MiB] of one whole analyze process."""
+    t0 = time.perf_counter()
+    done = subprocess.run([sys.executable, "-c", RUNNER, "compiled" if compiled else "plain",
+                           str(Path(__file__).parent), str(path), "--vehicle", "vbi2d-2a3-3d",
+                           "--speed", "80"], capture_output=True, text=True, check=False)
+    wall = time.perf_counter() - t0
+    rss = [line for line in done.stderr.splitlines() if line.startswith("maxrss")]
+    if done.returncode != 0 or not rss:
+        raise RuntimeError(done.stderr)
+    return wall, int(rss[-1].split()[1]) / 1024
+
+
+def compiled_alternative(road: Any, v: Any, lsim_run: Callable[[], Any]) -> None:
+    """The pass compiled (``compiled_pass.py``) in place of the library's: time, agreement
+    and what loading the compiler costs a whole process."""
+    from unittest import mock
+
+    import compiled_pass
+
+    def plain() -> Any:
+        return multibody.analyze(road, v, SPEED, histories=False)
+
+    def compiled() -> Any:
+        with mock.patch.object(multibody, "_periodic_pass", compiled_pass.periodic_pass):
+            return plain()
+
+    t0 = time.perf_counter()
+    fast = compiled()  # compiles, or loads the compiled code from numba's cache
+    first = time.perf_counter() - t0
+    ref = plain()
+    agree = max(np.max(np.abs(fast.dlc / ref.dlc - 1)),
+                np.max(np.abs(fast.rate_std_N_per_s / ref.rate_std_N_per_s - 1)))
+    lift = np.max(np.abs(fast.lift_off_fraction - ref.lift_off_fraction))
+    runs: dict[str, list[tuple[float, float]]] = {"plain": [], "compiled": [], "lsim": []}
+    for _ in range(3):
+        for _ in range(3):
+            runs["plain"].append(timed(plain))
+            runs["compiled"].append(timed(compiled))
+        runs["lsim"].append(timed(lsim_run))
+    best = {k: (min(x[0] for x in r), min(x[1] for x in r)) for k, r in runs.items()}
+    (t_p, _), (t_c, c_c), (t_l, c_l) = best["plain"], best["compiled"], best["lsim"]
+    print(f"  compiled pass (numba, not used by the library; first call {first:.2f} s): "
+          f"analyze {t_c * 1e3:.1f} ms against the library's {t_p * 1e3:.1f} ms, lsim "
+          f"{t_l:.2f} s: ratio {t_l / t_c:.1f}x (CPU {c_l / c_c:.1f}x); DLC and std(dF/dt) "
+          f"agree to {agree:.1e}, lift-off fractions to {lift:.1e}")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = write_road(Path(tmp) / "road.csv", road.n_samples)
+        cost = {k: min(process_cost(path, k == "compiled") for _ in range(3))
+                for k in ("plain", "compiled")}
+    (w_p, m_p), (w_c, m_c) = cost["plain"], cost["compiled"]
+    print(f"    whole analyze process: {w_c:.2f} s and {m_c:.0f} MiB peak with it, "
+          f"{w_p:.2f} s and {m_p:.0f} MiB without: loading the compiler costs "
+          f"{w_c - w_p:+.2f} s and {m_c - m_p:+.0f} MiB, {(w_c - w_p) / (t_p - t_c):.0f} "
+          "analyses' worth of what it saves")
+
+
 def main() -> None:
     warnings.simplefilter("ignore")
     n = 2**16 if "--quick" in sys.argv else N_SAMPLES
@@ -146,6 +230,8 @@ def main() -> None:
           f"{t_v / t_2:4.2f}x, CPU {c_v / c_2:4.2f}x (target <= 3x)")
     print(f"  scipy.signal.lsim (the simulation alone) {t_l:6.2f} s (CPU {c_l:5.2f} s)   "
           f"ratio {t_l / t_v:5.1f}x, CPU {c_l / c_v:5.1f}x (target >= 20x)")
+
+    compiled_alternative(road, v, lambda: lsim(system, u, t))
 
     # where the time goes
     st = multibody.setup(road, v, SPEED)

@@ -457,6 +457,8 @@ def check_outputs(
     for option, given in files:
         if given is None:
             continue
+        if not os.fspath(given):  # Path("") is "." and would be called a folder
+            raise OptionError(f"{option}: the file name is empty; give an output file name")
         path = Path(given)
         check_name(path, option)
         text = quoted(given)
@@ -479,6 +481,8 @@ def check_outputs(
     for option, given in folders:
         if given is None:
             continue
+        if not os.fspath(given):
+            raise OptionError(f"{option}: the folder name is empty; give an output folder")
         path = Path(given)
         check_name(path, option)
         text = quoted(given)

@@ -132,6 +132,22 @@ def _odd_names(params: dict[str, Any]) -> list[str]:
     return sorted(out, key=len, reverse=True)
 
 
+def _from_stdout(exc: BaseException) -> bool:
+    """Whether `exc` (an OS error without a file name: a full disk under ``> file``,
+    ``/dev/full``) came from writing to standard output: every command prints there
+    through ``click.echo``, so a frame of it writing to file descriptor 1 tells."""
+    tb = exc.__traceback__
+    while tb is not None:
+        frame = tb.tb_frame
+        if frame.f_code.co_name == "echo" and "click" in frame.f_code.co_filename:
+            stream = frame.f_locals.get("file")
+            with contextlib.suppress(AttributeError, OSError, ValueError):
+                if stream is not None and stream.fileno() == 1:
+                    return True
+        tb = tb.tb_next
+    return False
+
+
 def handle_errors(func: F) -> F:
     """Turn pitchroll's errors (ValueError subclasses) and OS errors into exit status 2."""
 
@@ -156,6 +172,9 @@ def handle_errors(func: F) -> F:
         except BrokenPipeError:
             quiet_broken_pipe()
         except (PitchrollError, OSError) as exc:  # the explorer says it the same way
+            if isinstance(exc, OSError) and exc.filename is None and _from_stdout(exc):
+                fail(f"standard output: {exc.strerror or exc} (the table or JSON printed "
+                     "there is incomplete; redirect it to a disk with room)")
             fail(one_line(exc, odd) or type(exc).__name__)
         except MemoryError:
             fail("out of memory: the input is too large for this machine (see "
@@ -636,10 +655,13 @@ def profile_reading(ctx: click.Context | None = None) -> dict[str, Any]:
 def read_profile_file(path: str, units: str | None = None) -> Any:
     """Read a profile with the options the user gave (``--units``, and from the context
     ``--crg-offsets``, ``--spikes``, ``--start/--end``):
-    :func:`pitchroll.road.io.read_conditioned`."""
+    :func:`pitchroll.road.io.read_conditioned`. Its warnings (a bridged gap, spikes) are
+    said once the window is known to lie on the record (:func:`held_warnings`): a refused
+    window is one error line in every command."""
     from pitchroll.road.io import read_conditioned
 
-    return read_conditioned(path, units=units, **profile_reading())
+    with held_warnings():
+        return read_conditioned(path, units=units, **profile_reading())
 
 
 def say_interrupted(summary: Any, outdir: str, unit: str = "files") -> None:

@@ -65,8 +65,11 @@ def check_path(path: str | Path) -> Path:
 
     Only ``os.stat`` is called, so a FIFO, a device (``/dev/zero``) or a socket is refused
     at once instead of blocking or streaming forever; a file larger than
-    :data:`pitchroll.base.limits.MAX_FILE_BYTES` is refused before any byte is read.
+    :data:`pitchroll.base.limits.MAX_FILE_BYTES` is refused before any byte is read. An
+    empty name is refused as such (``Path("")`` would be the working folder, ``.``).
     """
+    if not os.fspath(path):
+        raise ProfileError("the profile file name is empty ('' given): name a profile file")
     p = Path(path)
     check_regular_file(p, "profile", ProfileError, MAX_FILE_BYTES)
     return p

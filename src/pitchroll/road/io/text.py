@@ -6,7 +6,10 @@ decimal comma (``1,25;0,0041``) and is read so (recorded in the metadata). Empty
 fields (and ``nan``) are missing values (bridged if short, see below). An optional header
 row (a first row whose fields are not all numbers); ``#`` starts a comment.
 Units: metres by default; ``units="mm"`` (or a header name ending in ``_mm``)
-scales the elevations. Irregular stations are resampled (see
+scales the elevations, ``distance_units`` (or a distance header such as ``distance_ft``)
+the distances. A unit given that the header contradicts, or elevation columns of different
+units, are refused: the number would otherwise be off by the ratio of the two units.
+Irregular stations are resampled (see
 :meth:`pitchroll.road.profile.RoadProfile.from_samples`).
 
 Reading is streamed, so memory stays a small multiple of the samples whatever the file
@@ -63,7 +66,7 @@ def read_text(
     path: str | Path,
     *,
     units: str | None = None,
-    distance_units: str = "m",
+    distance_units: str | None = None,
     max_gap_samples: int = 5,
 ) -> RoadProfile:
     r"""Read a text/CSV profile.
@@ -74,9 +77,11 @@ def read_text(
         The file.
     units : str, optional
         Elevation units (``m``, ``mm``, ``cm``, ``um``, ``in``, ``ft``); default: from a
-        header suffix such as ``left_mm``, else metres.
-    distance_units : str
-        Units of the distance column (same choices) [default m].
+        header suffix such as ``left_mm``, else metres. Refused if the header's suffix
+        says another unit.
+    distance_units : str, optional
+        Units of the distance column (same choices); default: from a header suffix such
+        as ``distance_ft``, else metres. Refused if the header's suffix says another.
     max_gap_samples : int
         Longest run of missing values (empty, ``nan``) bridged by interpolation.
 
@@ -519,35 +524,47 @@ def _has_decimal_comma_lines(p: Path, first: int) -> bool:
     return False
 
 
+def _unit_of(p: Path, names: list[str], given: str | None, label: str) -> tuple[str, str]:
+    """The unit of the columns `names` and where it came from: the one `given` (checked
+    against the names' suffixes), else the suffixes' (one unit for all), else metres."""
+    said = [(name, m.group(1).lower()) for name in names
+            if (m := _SUFFIX_UNIT.search(name)) is not None]
+    units = {u for _, u in said}
+    if len(units) > 1:
+        shown = ", ".join(f"'{name}' ({u})" for name, u in said)
+        raise ProfileError(f"{p}: the header's columns give different units ({shown}); "
+                           "give every elevation column the same unit")
+    if given is not None:
+        unit = given.lower()
+        if unit not in UNIT_FACTORS:
+            raise ProfileError(f"{p}: unknown {label} '{unit}'; allowed: "
+                               f"{', '.join(UNIT_FACTORS)}")
+        if units and unit not in units:
+            name, u = said[0]
+            raise ProfileError(f"{p}: {label} '{unit}' contradict the header's '{name}' "
+                               f"({u}); drop the {label} or correct the header")
+        return unit, "option"
+    if said:
+        return said[0][1], f"header '{said[0][0]}'"
+    return "m", "default"
+
+
 def _to_profile(
     p: Path,
     x: NDArray[np.float64],
     z: NDArray[np.float64],
     header: list[str] | None,
     units: str | None,
-    distance_units: str,
+    distance_units: str | None,
     max_gap_samples: int,
     decimal_comma: bool = False,
 ) -> RoadProfile:
     """Scale distances (n,) and elevations (n_tracks, n) to SI and build the profile (the
     elevations are scaled in place and frozen: the profile holds them without a copy)."""
     ncol = z.shape[0] + 1
-    unit = units
-    unit_source = "option" if units is not None else "default"
-    if unit is None and header is not None:
-        for name in header[1:]:
-            m = _SUFFIX_UNIT.search(name)
-            if m:
-                unit = m.group(1).lower()
-                unit_source = f"header '{name}'"
-                break
-    unit = (unit or "m").lower()
-    for label, u in (("units", unit), ("distance units", distance_units.lower())):
-        if u not in UNIT_FACTORS:
-            raise ProfileError(
-                f"{p}: unknown {label} '{u}'; allowed: {', '.join(UNIT_FACTORS)}"
-            )
-    dfactor, zfactor = UNIT_FACTORS[distance_units.lower()], UNIT_FACTORS[unit]
+    unit, unit_source = _unit_of(p, header[1:] if header else [], units, "units")
+    distance, _ = _unit_of(p, header[:1] if header else [], distance_units, "distance units")
+    dfactor, zfactor = UNIT_FACTORS[distance], UNIT_FACTORS[unit]
     if dfactor != 1.0:
         x = x * dfactor
     if zfactor != 1.0:

@@ -125,6 +125,9 @@ def expand_inputs(
     found: set[Path] = set()
     for spec in specs:
         text = os.fspath(spec)
+        if not text:  # Path("") is the working folder: it would be searched
+            raise OptionError("an input name is empty ('' given): name a profile file, a "
+                              "folder or a pattern")
         p = Path(text)
         matched: list[Path] = []
         if p.is_file():

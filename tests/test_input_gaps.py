@@ -1,0 +1,151 @@
+"""Input gaps the third hostile round left open (issue 21's closing note): each case a real
+invocation or a real file; bad input is one ``pitchroll: error:`` line and exit status 2."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from pitchroll.base.errors import ProfileError
+from pitchroll.cli import main
+from pitchroll.road.io import read_profile
+
+EMPTY_PROFILE = "the profile file name is empty"
+
+
+def invoke(*args: object, cwd: Path | None = None):  # type: ignore[no-untyped-def]
+    runner = CliRunner()
+    if cwd is None:
+        return runner.invoke(main, [str(a) for a in args])
+    old = os.getcwd()
+    os.chdir(cwd)
+    try:
+        return runner.invoke(main, [str(a) for a in args])
+    finally:
+        os.chdir(old)
+
+
+def one_error(result) -> str:  # type: ignore[no-untyped-def]
+    assert result.exit_code == 2, result.output
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("pitchroll: error:"), result.stderr
+    return lines[0]
+
+
+def _profile(path: Path, header: str, n: int = 400, gap: int | None = None,
+             scale: float = 1.0) -> Path:
+    rows = [header]
+    for i in range(n):
+        z = "" if i == gap else f"{scale * 0.002 * np.sin(i / 7.0):.6f}"
+        rows.append(f"{i * 0.1:.1f},{z}")
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+@pytest.fixture
+def road(tmp_path: Path) -> Path:
+    return _profile(tmp_path / "road.csv", "distance_m,elevation_m")
+
+
+# ------------------------------------------------- an empty name is not the working folder
+@pytest.mark.parametrize("args", [
+    ("analyze", "", "--speed", "80", "--model", "quarter"),
+    ("iri", ""),
+    ("roughness", ""),
+    ("report", "", "--out", "r"),
+])
+def test_an_empty_profile_name_is_named_as_such(args: tuple[str, ...], tmp_path: Path) -> None:
+    """``Path("")`` is ``.``: the message said ``.: is a directory``."""
+    line = one_error(invoke(*args, cwd=tmp_path))
+    assert EMPTY_PROFILE in line and ".:" not in line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_empty_batch_input_does_not_search_the_working_folder(tmp_path: Path) -> None:
+    """``batch ''`` searched the working folder (it found a stray profile there)."""
+    _profile(tmp_path / "stray.csv", "distance_m,elevation_m")
+    line = one_error(invoke("batch", "", "--out", "b", "--speed", "80", "--model", "quarter",
+                            cwd=tmp_path))
+    assert "an input name is empty" in line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["stray.csv"]
+
+
+@pytest.mark.parametrize("args", [
+    ("analyze", "--speed", "80", "--model", "quarter", "--histories"),
+    ("sweep", "--speed", "80", "--model", "bicycle", "--beta", "0.1:1:3", "--out"),
+])
+def test_an_empty_output_name_is_named_as_such(args: tuple[str, ...], road: Path) -> None:
+    """``Path("")`` is ``.``: the message said ``--histories : is a folder``."""
+    line = one_error(invoke(args[0], road, *args[1:], ""))
+    assert f"{args[-1]}: the file name is empty" in line
+
+
+# ------------------------------------------------- a full standard output is named
+def test_a_full_standard_output_is_named() -> None:
+    """``> /dev/full`` (a full disk under ``> file``) said only "No space left on device"."""
+    if not Path("/dev/full").exists():
+        pytest.skip("no /dev/full on this system")
+    with open("/dev/full", "w") as full:
+        done = subprocess.run([sys.executable, "-m", "pitchroll", "vehicle", "list"],
+                              stdout=full, stderr=subprocess.PIPE, text=True, check=False)
+    assert done.returncode == 2, done.stderr
+    lines = [ln for ln in done.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("pitchroll: error: standard output:"), lines
+    assert "Traceback" not in done.stderr
+
+
+# ------------------------------------------------- units the header says
+def test_a_distance_header_in_feet_scales_the_distances(tmp_path: Path) -> None:
+    """``distance_ft`` was read as metres: a 39.9 ft record became 39.9 m long."""
+    feet = read_profile(_profile(tmp_path / "ft.csv", "distance_ft,left_m"))
+    metres = read_profile(_profile(tmp_path / "m.csv", "distance_m,left_m"))
+    assert feet.length_m == pytest.approx(0.3048 * metres.length_m, rel=1e-12)
+    assert feet.dx_m == pytest.approx(0.3048 * metres.dx_m, rel=1e-12)
+
+
+def test_elevation_columns_of_different_units_are_refused(tmp_path: Path) -> None:
+    """``left_mm,right_m`` read both columns as millimetres (the right track 1000x small)."""
+    path = tmp_path / "mixed.csv"
+    rows = ["distance_m,left_mm,right_m"] + [f"{i * 0.1:.1f},{i % 5},{0.001 * (i % 3)}"
+                                             for i in range(200)]
+    path.write_text("\n".join(rows) + "\n")
+    with pytest.raises(ProfileError, match="different units"):
+        read_profile(path)
+    line = one_error(invoke("iri", path))
+    assert "'left_mm' (mm), 'right_m' (m)" in line
+
+
+def test_units_that_contradict_the_header_are_refused(road: Path) -> None:
+    """``--units mm`` on a header that says ``_m`` silently read metres as millimetres."""
+    line = one_error(invoke("iri", road, "--units", "mm"))
+    assert "'mm' contradict the header's 'elevation_m' (m)" in line
+    same = invoke("iri", road, "--units", "m")  # the header's own unit is no contradiction
+    assert same.exit_code == 0, same.output
+    plain = _profile(road.with_name("plain.csv"), "x,z", scale=1000.0)
+    mm = read_profile(plain, units="mm")  # a header without units: the option says
+    np.testing.assert_allclose(mm.elevation_m, read_profile(road).elevation_m, rtol=0,
+                               atol=1e-6)  # the files' six decimals
+
+
+# ------------------------------------------------- reading warnings wait for the window
+@pytest.mark.parametrize("args", [
+    ("analyze", "--speed", "80", "--model", "quarter"),
+    ("sweep", "--speed", "80", "--model", "bicycle", "--beta", "0.1:1:3"),
+    ("roughness",),
+    ("damage", "--speed", "80", "--model", "quarter"),
+])
+def test_a_refused_window_is_one_line_without_the_readings_warnings(
+        args: tuple[str, ...], tmp_path: Path) -> None:
+    """A bridged gap's warning came before ``--start`` was refused (two lines)."""
+    gap = _profile(tmp_path / "gap.csv", "distance_m,elevation_m", gap=50)
+    line = one_error(invoke(args[0], gap, *args[1:], "--start", "100"))
+    assert "--start 100 m lies outside the record" in line
+    ok = invoke(args[0], gap, *args[1:], "--start", "1")
+    assert ok.exit_code == 0, ok.output
+    assert "bridged gap" in ok.stderr  # said when the window is fine

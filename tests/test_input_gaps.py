@@ -39,11 +39,11 @@ def one_error(result) -> str:  # type: ignore[no-untyped-def]
 
 
 def _profile(path: Path, header: str, n: int = 400, gap: int | None = None,
-             scale: float = 1.0) -> Path:
+             scale: float = 1.0, dx: float = 0.1) -> Path:
     rows = [header]
     for i in range(n):
         z = "" if i == gap else f"{scale * 0.002 * np.sin(i / 7.0):.6f}"
-        rows.append(f"{i * 0.1:.1f},{z}")
+        rows.append(f"{i * dx:.1f},{z}")
     path.write_text("\n".join(rows) + "\n")
     return path
 
@@ -149,3 +149,18 @@ def test_a_refused_window_is_one_line_without_the_readings_warnings(
     ok = invoke(args[0], gap, *args[1:], "--start", "1")
     assert ok.exit_code == 0, ok.output
     assert "bridged gap" in ok.stderr  # said when the window is fine
+
+
+@pytest.mark.parametrize("command", ["analyze", "damage"])
+def test_a_vehicle_that_does_not_fit_the_road_is_one_line(command: str, tmp_path: Path
+                                                          ) -> None:
+    """The roll model on a one-track road with a bridged gap: the gap's warning came before
+    the refusal. The solve's own warnings (lift-off, band limit) still come, after the
+    reading's, when it runs."""
+    gap = _profile(tmp_path / "gap.csv", "distance_m,elevation_m", gap=50, dx=1.0)
+    line = one_error(invoke(command, gap, "--speed", "80", "--model", "axle"))
+    assert "needs two tracks" in line
+    ok = invoke(command, gap, "--speed", "80", "--model", "quarter")
+    assert ok.exit_code == 0, ok.output
+    said = [ln for ln in ok.stderr.splitlines() if ln.startswith("pitchroll: warning:")]
+    assert "bridged gap" in said[0] and any("excites only up to" in ln for ln in said[1:])

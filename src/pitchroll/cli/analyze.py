@@ -10,6 +10,7 @@ from pitchroll.cli._common import (
     echo_bodies,
     emit_json,
     handle_errors,
+    held_warnings,
     load_vehicle_for,
     profile_options,
     progress_bars,
@@ -77,10 +78,12 @@ def command(
         raise OptionError(f"--plot {plot_path}: the figure must be a .png file")
     check_outputs([("--histories", histories_path), ("--plot", plot_path)], inputs=[profile])
     vehicle = load_vehicle_for(vehicle_spec, model, alpha=alpha, beta=beta, spacing_m=spacing_m)
-    road = read_profile_file(profile, units)
     from pitchroll.solvers.solve import analyze
 
-    with progress_bars(quiet):  # the nonlinear solver's loops
+    # the reading's warnings (a bridged gap) held until the solve has taken the profile: a
+    # vehicle that does not fit it (one track for the roll model, too short) is one line
+    with held_warnings(), progress_bars(quiet):  # the nonlinear solver's loops
+        road = read_profile_file(profile, units)
         result = analyze(road, vehicle, speed, solver=solver, boundary=boundary,
                          lead_in_m=lead_in_m,
                          histories=histories_path is not None or plot_path is not None,

@@ -12,6 +12,7 @@ from pitchroll.base.numbers import NUMBER
 from pitchroll.cli._common import (
     emit_json,
     handle_errors,
+    held_warnings,
     load_vehicle_for,
     profile_options,
     read_profile_file,
@@ -149,13 +150,14 @@ def command(
     # refused before the profile is read
     loaded_description(vehicle, payload_factor, payload_fraction, distribution=distribution,
                        payload_body=payload_body)
-    road = read_profile_file(profile, units)
-    result = scenario(
-        road, vehicle, speed, payload_factor=payload_factor, distribution=distribution,
-        payload_fraction=payload_fraction, payload_body=payload_body, exponent=exponent,
-        boundary=boundary, structural_number=structural_number,
-        terminal_serviceability=terminal_serviceability,
-    )
+    with held_warnings():  # the reading's warnings only once the vehicle fits the road
+        road = read_profile_file(profile, units)
+        result = scenario(
+            road, vehicle, speed, payload_factor=payload_factor, distribution=distribution,
+            payload_fraction=payload_fraction, payload_body=payload_body, exponent=exponent,
+            boundary=boundary, structural_number=structural_number,
+            terminal_serviceability=terminal_serviceability,
+        )
     if plot_path is not None:
         from pitchroll.outputs.plots import damage_figure, save_figure
 

@@ -205,3 +205,34 @@ def test_cli_out_prints_one_summary_line(tmp_path: Path) -> None:
     assert code == 0, err
     assert len(out.strip().splitlines()) == 1 and "100 points" not in out
     assert out.startswith(f"wrote {tmp_path / 's.csv'}: 50 points x 2 contacts (left, right)")
+
+
+def test_the_points_of_a_many_speed_sweep_make_the_speeds_once() -> None:
+    """Listing a sweep's points (its CSV table, its JSON) made the whole speed tuple again
+    for every point: a 5000-speed sweep spent 30 of its 35 s there (quadratic). Counted,
+    not timed: the speeds are made once per listing, and the listing is the same."""
+    from unittest import mock
+
+    from pitchroll.outputs.export import sweep_table
+    from pitchroll.road.synthetic import synthesize
+    from pitchroll.runs.sweep import run_sweep
+    from pitchroll.runs.sweep_result import SweepResult
+    from pitchroll.vehicles.two_contact import preset
+
+    road = synthesize(60.0, 0.1, iso_class="A", seed=3)
+    speeds = [10.0 + i for i in range(40)]
+    result = run_sweep([road], preset("seed-truck-axle"), "quarter", speeds)
+    made = 0
+    original = SweepResult.speeds_kmh.fget
+
+    def counted(self: SweepResult) -> tuple[float, ...]:
+        nonlocal made
+        made += 1
+        return original(self)
+
+    with mock.patch.object(SweepResult, "speeds_kmh", property(counted)):
+        listed = result.points()
+        table = sweep_table(result)
+    assert made <= 4
+    assert [p["speed"] for p in listed] == [round(s * 3.6, 9) for s in speeds]
+    assert len(table) == len(speeds)

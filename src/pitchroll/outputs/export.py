@@ -79,11 +79,12 @@ def _sweep_points(result: Any) -> Any:
     from pitchroll.runs.sweep_result import glossary_dim
 
     names = list(result.swept)
-    axes = [range(len(result.profiles)), range(len(result.speeds_m_s))]
+    speeds = result.speeds_kmh  # once: the property makes the whole tuple
+    axes = [range(len(result.profiles)), range(len(speeds))]
     axes += [range(len(v)) for v in result.swept.values()]
     for index in itertools.product(*axes):
         point: dict[str, Any] = {"profile": result.profiles[index[0]],
-                                 "speed": result.speeds_kmh[index[1]]}
+                                 "speed": speeds[index[1]]}
         for n, i in zip(names, index[2:], strict=True):
             point[glossary_dim(n)] = result.swept[n][i]
         yield index, point

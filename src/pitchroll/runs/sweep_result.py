@@ -208,13 +208,14 @@ class SweepResult:
         """The grid's points in grid order, as the CLI's JSON lists them."""
         out = []
         names = list(self.swept)
-        axes = [range(len(self.profiles)), range(len(self.speeds_m_s))]
+        speeds = self.speeds_kmh  # once: the property makes the whole tuple
+        axes = [range(len(self.profiles)), range(len(speeds))]
         axes += [range(len(v)) for v in self.swept.values()]
         for index in itertools.product(*axes):
             values = {n: self.swept[n][i] for n, i in zip(names, index[2:], strict=True)}
             point: dict[str, Any] = {
                 "profile": self.profiles[index[0]],
-                "speed": self.speeds_kmh[index[1]],
+                "speed": speeds[index[1]],
             }
             if self.model != "vehicle":  # the seed's parameters of every point
                 point["beta"] = (None if self.model == "quarter"

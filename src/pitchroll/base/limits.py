@@ -128,19 +128,37 @@ def spacing_problem(spacing_m: float) -> str | None:
 MAX_WORK_SECONDS = 3600.0
 WORK_NOTE_SECONDS = 60.0
 #: Cost of one solve, per solver: (seconds per point, seconds per sample and wheel),
-#: measured on the project's 2-core machines (benchmarks/, issue 21) on the fast side, so
-#: that an estimate errs towards running: ``seed-sweep`` is the batched closed form of the
-#: seed's models (a sweep's point; a point of a swept beta costs a tenth, all betas of a set
-#: being solved at once), the others one whole solve (a fleet case, a sweep point of a whole
-#: vehicle, an analyze).
+#: measured in the process on the project's 2-core machines (``benchmarks/bench_estimates.py``
+#: holds each against its runs, 22 Dec 2026: measured / estimated 0.7-1.6 at 2^10-2^17
+#: samples) and rounded to the fast side, so that an estimate errs towards running:
+#: ``seed-sweep`` one solve of the seed's closed form (a sweep's point or speed; the
+#: two-contact sweep, :func:`pitchroll.runs.sweep.work_seconds`), ``seed-sweep-beta`` each
+#: point of a swept beta on top (the betas of a set share one solve), the others one whole
+#: solve (a fleet case, a sweep point of a whole vehicle, an analyze). The nonlinear
+#: solver is costed by its integration steps instead (:data:`STEP_COST_S`).
 SOLVE_COST_S = {
-    "seed-sweep": (1e-4, 1e-7),
-    "spectral": (2e-3, 2e-7),
+    "seed-sweep": (2.5e-4, 6e-8),
+    "seed-sweep-beta": (2.5e-4, 1e-8),
+    "spectral": (4e-3, 7e-8),
     "time-domain": (1e-2, 3e-6),
     "nonlinear": (1e-2, 6e-7),
     # about 25 spectral solves of the iteration (pitchroll.solvers.linearised) and one more
-    "linearised": (2e-2, 2e-6),
+    "linearised": (1.5e-2, 1.4e-6),
 }
+#: Cost of one RK4 step of the nonlinear solver's compiled loop [s]: ``a + b n^2`` for n
+#: degrees of freedom (the steps: :func:`pitchroll.solvers.nonlinear.planned_steps`, whose
+#: warm-up from rest is most of a whole vehicle's work on a short road). Measured 0.34 us
+#: (2 dof) to 2.7-3.0 us (15 dof), benchmarks/bench_estimates.py.
+STEP_COST_S = (2.5e-7, 1.0e-8)
+
+
+def step_seconds(steps: float, dof: float) -> float:
+    """Estimated seconds of `steps` RK4 steps of a system of `dof` degrees of freedom
+    (:data:`STEP_COST_S`)."""
+    a, b = STEP_COST_S
+    return float(steps) * (a + b * float(dof) ** 2)
+
+
 #: Share of the memory available that a run's kept results may fill [-].
 MEMORY_SHARE = 0.8
 
@@ -197,7 +215,7 @@ def estimate_work(points: float, samples: float, solver: str, wheels: float = 2.
 
 
 def check_work(points: float, samples: float, solver: str, what: str, *,
-               wheels: float = 2.0, kept_bytes: float = 0.0,
+               wheels: float = 2.0, kept_bytes: float = 0.0, seconds: float | None = None,
                error: type[Exception] = OptionError) -> float:
     """Refuse a run that would take more than :data:`MAX_WORK_SECONDS` or keep more than
     the memory available (:func:`available_memory_bytes`), before anything is solved.
@@ -216,6 +234,9 @@ def check_work(points: float, samples: float, solver: str, what: str, *,
         Contacts (wheels) of each solve.
     kept_bytes : float
         Memory the run's results keep [bytes].
+    seconds : float, optional
+        The estimate [s] when the caller costs the run itself (integration steps,
+        :func:`step_seconds`; a sweep's shared solves); default :func:`estimate_work`.
 
     Returns
     -------
@@ -227,7 +248,8 @@ def check_work(points: float, samples: float, solver: str, what: str, *,
     OptionError
         One line with the run's size, the estimate and the limit.
     """
-    seconds = estimate_work(points, samples, solver, wheels)
+    if seconds is None:
+        seconds = estimate_work(points, samples, solver, wheels)
     if not math.isfinite(seconds) or seconds > MAX_WORK_SECONDS:
         raise error(
             f"{what}: {points:.3g} solves ({solver}) of {samples:.3g} samples and "

@@ -88,6 +88,42 @@ def sweep(*args: Any, **kwargs: Any) -> Any:
     return run_sweep(*args, **kwargs).to_dataset()
 
 
+def work_seconds(profiles: Sequence[RoadProfile], vehicle: Any, model: str,
+                 speeds_m_s: Sequence[float], grid: Mapping[str, Sequence[float]], *,
+                 solver: str = "spectral", boundary: str = bnd.DEFAULT_BOUNDARY) -> float:
+    """Estimated seconds of a two-contact sweep (:func:`pitchroll.base.limits.check_work`).
+
+    Spectral: every point but those of a swept beta is one solve of the seed's closed
+    form (``SOLVE_COST_S["seed-sweep"]``); a swept beta's points share the solve of the
+    rest and cost ``SOLVE_COST_S["seed-sweep-beta"]`` each on top (the fast path). The
+    nonlinear solver: each point drives the integrator the steps of
+    :func:`pitchroll.solvers.nonlinear.planned_steps` for its profile and speed (the base
+    vehicle's; a swept field changes them little), at
+    :func:`pitchroll.base.limits.step_seconds` each.
+    """
+    from pitchroll.base.limits import estimate_work, step_seconds
+
+    wheels = 1 if model == "quarter" else 2
+    per_set = math.prod(len(v) for v in grid.values()) if grid else 1
+    if solver == "nonlinear":
+        from pitchroll.solvers.nonlinear import planned_steps
+
+        total = 0.0
+        for road in profiles:
+            for speed in speeds_m_s:
+                steps, dof = planned_steps(vehicle, model, road.n_samples, road.dx_m, speed,
+                                           periodic=boundary != "lead-in")
+                total += per_set * step_seconds(steps, dof)
+        return total
+    samples = max(p.n_samples for p in profiles)
+    points = float(len(profiles)) * len(speeds_m_s) * per_set
+    betas = len(grid["beta"]) if "beta" in grid and model != "quarter" else 1
+    if betas == 1:
+        return estimate_work(points, samples, "seed-sweep", wheels)
+    return (estimate_work(points / betas, samples, "seed-sweep", wheels)
+            + estimate_work(points, samples, "seed-sweep-beta", wheels))
+
+
 def run_sweep(
     profiles: Sequence[RoadProfile],
     vehicle: Any,
@@ -244,12 +280,11 @@ def _seed_sweep(
     n_contacts = 1 if model == "quarter" else 2
     size = " x ".join([f"{len(profiles)} profiles", f"{len(speeds)} speeds",
                        *(f"{len(v)} {n}" for n, v in grid.items())])
-    # a swept beta's points share one solve of the rest (the fast path): a tenth each
-    solves = points * max(1.0 / len(grid["beta"]), 0.1) if "beta" in grid and \
-        model != "quarter" and solver != "nonlinear" else points
-    check_work(solves, max(p.n_samples for p in profiles),
+    check_work(points, max(p.n_samples for p in profiles),
                "nonlinear" if solver == "nonlinear" else "seed-sweep", f"the sweep ({size})",
-               wheels=n_contacts, kept_bytes=points * n_contacts * 8.0 * 5)
+               wheels=n_contacts, kept_bytes=points * n_contacts * 8.0 * 5,
+               seconds=work_seconds(profiles, vehicle, model, speeds, grid, solver=solver,
+                                    boundary=boundary))
     names = list(grid)
     vnames = [n for n in names if n != "spacing_m"]
     # beta innermost: the periodic fast path evaluates all betas of a set at once

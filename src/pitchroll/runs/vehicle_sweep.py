@@ -92,17 +92,32 @@ def _any_point_nonlinear(description: Any, grid: Mapping[str, Sequence[float]],
 
 
 def _check_work(profiles: Sequence[RoadProfile], speeds: Sequence[float],
-                grid: Mapping[str, Sequence[float]], solver: str, wheels: int) -> None:
+                grid: Mapping[str, Sequence[float]], solver: str, base: Any,
+                boundary: str) -> None:
     """Refuse a sweep that would take hours (:func:`pitchroll.base.limits.check_work`): every
-    point is one whole solve of the longest profile."""
-    from pitchroll.base.limits import check_work
+    point is one whole solve of the longest profile; the nonlinear solver's by its
+    integration steps for each profile and speed (the base vehicle's:
+    :func:`pitchroll.solvers.nonlinear.planned_steps`, whose warm-up is most of a slow
+    vehicle's work on a short road)."""
+    from pitchroll.base.limits import check_work, step_seconds
 
-    points = float(len(profiles)) * len(speeds) * math.prod(len(v) for v in grid.values())
+    per_set = math.prod(len(v) for v in grid.values())
+    points = float(len(profiles)) * len(speeds) * per_set
     samples = max(p.n_samples for p in profiles)
     size = " x ".join([f"{len(profiles)} profiles", f"{len(speeds)} speeds",
                        *(f"{len(v)} {n}" for n, v in grid.items())])
-    check_work(points, samples, solver, f"the sweep ({size})", wheels=wheels,
-               kept_bytes=points * wheels * 8.0 * 5)
+    seconds = None
+    if solver == "nonlinear":
+        from pitchroll.solvers.nonlinear import planned_steps
+
+        seconds = 0.0
+        for road in profiles:
+            for speed in speeds:
+                steps, dof = planned_steps(base, None, road.n_samples, road.dx_m, speed,
+                                           periodic=boundary != "lead-in")
+                seconds += per_set * step_seconds(steps, dof)
+    check_work(points, samples, solver, f"the sweep ({size})", wheels=base.n_wheels,
+               kept_bytes=points * base.n_wheels * 8.0 * 5, seconds=seconds)
 
 
 def _bad_point(description: Any, grid: Mapping[str, Sequence[float]], exc: Exception) -> str:
@@ -222,7 +237,7 @@ def sweep_description(
         raise OptionError(f"unknown solver '{solver}' for a sweep; allowed: spectral, "
                           "nonlinear, linearised")
     base = assemble(description)
-    _check_work(profiles, speeds, grid, solver, base.n_wheels)  # before the values' checks
+    _check_work(profiles, speeds, grid, solver, base, boundary)  # before the values' checks
     check_grid(description, grid, len(speeds) * len(profiles))  # before any work
     # point by point (a tenth of a millisecond each, against the point's own solve): a
     # grid that sets the friction to 0 while it sweeps another field is linear throughout

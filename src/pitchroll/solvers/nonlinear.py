@@ -355,6 +355,59 @@ def _footprints(vehicle: Any, n_contacts: int, footprint_m: Any) -> tuple[float,
     return tuple(tire.check_footprint(x, where) for x in values[:n_contacts])
 
 
+def planned_steps(vehicle: Any, model: str | None, n_samples: float, dx_m: float,
+                  speed_m_s: float, periodic: bool = True) -> tuple[float, int]:
+    """RK4 steps :func:`solve` takes on a road of `n_samples` samples when its first loop
+    repeats (the boundary's loop is within a few samples of the profile's), and the
+    system's degrees of freedom: the work of one solve, for an estimate made before it
+    starts (:func:`pitchroll.base.limits.check_work`).
+
+    On a periodic boundary the warm-up from rest drives until the slowest mode has decayed
+    by :data:`WARM_UP_DECAY`, ``v ln(1 / WARM_UP_DECAY) / sigma`` of road whatever the
+    profile's length (for a whole vehicle with a slow mode, most of the work), then at least
+    one loop; each sample takes :func:`substeps_for` steps. More loops (no repeat yet) and
+    a leaf's friction (more substeps on steep roads) only add: the count errs towards
+    running. ``lead-in``: the samples once.
+
+    Parameters
+    ----------
+    vehicle : Vehicle, AssembledVehicle or WholeVehicle
+    model : {"axle", "bicycle", "quarter"} or None
+        The seed's model of a two-contact :class:`Vehicle`; None for a whole vehicle.
+    n_samples : float
+        Samples of the loop (or the record) [samples].
+    dx_m, speed_m_s : float
+        Sample spacing [m] and speed [m/s].
+    periodic : bool
+
+    Returns
+    -------
+    steps : float
+    dof : int
+    """
+    tc = getattr(vehicle, "two_contact", None)  # the one description of a seed's model
+    if tc is not None:
+        vehicle, model = tc.vehicle, tc.model
+    if model is None or model == "vehicle":
+        from pitchroll.solvers import multibody as mb
+
+        v = mb.as_assembled(vehicle)
+        system = contact_system(
+            v.M, v.C, v.K, tire_stiffness=v.tire_stiffness_N_m,
+            tire_damping=v.tire_damping_Ns_m, static_load_N=v.static_load_N,
+            contact_matrix=v.contact_rows, tires_included=True,
+            suspension=suspension_elements(v))
+    else:
+        system = vehicle_system(vehicle, model)
+    sub = substeps_for(system, dx_m, speed_m_s)
+    samples = float(n_samples)
+    if periodic:
+        sigma = system.slowest_decay_rate()
+        if sigma > 0:
+            samples += math.ceil(speed_m_s * math.log(1.0 / WARM_UP_DECAY) / sigma / dx_m)
+    return sub * samples, int(system.mass.shape[0])
+
+
 def simulate(
     profile: RoadProfile,
     vehicle: Vehicle,

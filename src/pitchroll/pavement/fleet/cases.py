@@ -189,17 +189,33 @@ def run_fleet(profile: RoadProfile, fleet: Fleet, *, boundary: str = "closed",
 def _check_work(profile: RoadProfile, fleet: Fleet, n_cases: int) -> None:
     """Refuse a fleet run that would take hours or keep more loads than the memory holds
     (:func:`pitchroll.base.limits.check_work`): each case is one solve, and keeps its wheels'
-    loads along the road. A fleet with any nonlinear type is costed as if every case were
-    the nonlinear solver's (the dearer one: an estimate on the safe side)."""
-    from pitchroll.base.limits import check_work
+    loads along the road. A nonlinear type is costed by its integration steps at its mean
+    speed (:func:`pitchroll.solvers.nonlinear.planned_steps`), the others as spectral
+    solves; the message names the fleet's dearest solver."""
+    from pitchroll.base.limits import check_work, estimate_work, step_seconds
 
     wheels = sum(len(e.cases) * e.description.n_wheels for e in fleet.entries)
     mean_wheels = wheels / max(n_cases, 1)
     solver = ("nonlinear" if any(case_solver(e) == "nonlinear" for e in fleet.entries)
               else "spectral")
+    seconds = 0.0  # the nonlinear types by their integration steps at their mean speed
+    for e in fleet.entries:
+        if not e.cases:
+            continue
+        if case_solver(e) == "nonlinear":
+            from pitchroll.solvers.nonlinear import planned_steps
+
+            speed = float(np.mean([c.speed_m_s for c in e.cases]))
+            steps, dof = planned_steps(e.description, None, profile.n_samples, profile.dx_m,
+                                       speed)
+            seconds += len(e.cases) * step_seconds(steps, dof)
+        else:
+            seconds += estimate_work(len(e.cases), profile.n_samples, "spectral",
+                                     e.description.n_wheels)
     check_work(n_cases, profile.n_samples, solver,
                f"{fleet.source}: the fleet run ({n_cases} cases on {profile.source})",
-               wheels=mean_wheels, kept_bytes=3 * 8.0 * wheels * profile.n_samples)
+               wheels=mean_wheels, kept_bytes=3 * 8.0 * wheels * profile.n_samples,
+               seconds=seconds)
 
 
 def _summarize_warnings(profile: RoadProfile, passages: Sequence[Passage],

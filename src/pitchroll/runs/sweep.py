@@ -101,20 +101,15 @@ def work_seconds(profiles: Sequence[RoadProfile], vehicle: Any, model: str,
     vehicle's; a swept field changes them little), at
     :func:`pitchroll.base.limits.step_seconds` each.
     """
-    from pitchroll.base.limits import estimate_work, step_seconds
+    from pitchroll.base.limits import estimate_work
 
     wheels = 1 if model == "quarter" else 2
     per_set = math.prod(len(v) for v in grid.values()) if grid else 1
     if solver == "nonlinear":
-        from pitchroll.solvers.nonlinear import planned_steps
+        from pitchroll.solvers.nonlinear import planned_seconds
 
-        total = 0.0
-        for road in profiles:
-            for speed in speeds_m_s:
-                steps, dof = planned_steps(vehicle, model, road.n_samples, road.dx_m, speed,
-                                           periodic=boundary != "lead-in")
-                total += per_set * step_seconds(steps, dof)
-        return total
+        return planned_seconds(vehicle, model, profiles, speeds_m_s, per_set,
+                               periodic=boundary != "lead-in")
     samples = max(p.n_samples for p in profiles)
     points = float(len(profiles)) * len(speeds_m_s) * per_set
     betas = len(grid["beta"]) if "beta" in grid and model != "quarter" else 1

@@ -99,7 +99,7 @@ def _check_work(profiles: Sequence[RoadProfile], speeds: Sequence[float],
     integration steps for each profile and speed (the base vehicle's:
     :func:`pitchroll.solvers.nonlinear.planned_steps`, whose warm-up is most of a slow
     vehicle's work on a short road)."""
-    from pitchroll.base.limits import check_work, step_seconds
+    from pitchroll.base.limits import check_work
 
     per_set = math.prod(len(v) for v in grid.values())
     points = float(len(profiles)) * len(speeds) * per_set
@@ -108,14 +108,10 @@ def _check_work(profiles: Sequence[RoadProfile], speeds: Sequence[float],
                        *(f"{len(v)} {n}" for n, v in grid.items())])
     seconds = None
     if solver == "nonlinear":
-        from pitchroll.solvers.nonlinear import planned_steps
+        from pitchroll.solvers.nonlinear import planned_seconds
 
-        seconds = 0.0
-        for road in profiles:
-            for speed in speeds:
-                steps, dof = planned_steps(base, None, road.n_samples, road.dx_m, speed,
-                                           periodic=boundary != "lead-in")
-                seconds += per_set * step_seconds(steps, dof)
+        seconds = planned_seconds(base, None, profiles, speeds, per_set,
+                                  periodic=boundary != "lead-in")
     check_work(points, samples, solver, f"the sweep ({size})", wheels=base.n_wheels,
                kept_bytes=points * base.n_wheels * 8.0 * 5, seconds=seconds)
 

@@ -408,6 +408,22 @@ def planned_steps(vehicle: Any, model: str | None, n_samples: float, dx_m: float
     return sub * samples, int(system.mass.shape[0])
 
 
+def planned_seconds(vehicle: Any, model: str | None, profiles: Any, speeds_m_s: Any,
+                    points_per_speed: float = 1.0, periodic: bool = True) -> float:
+    """Estimated seconds of the solves of `vehicle` on each of `profiles` at each of
+    `speeds_m_s`, `points_per_speed` each (a sweep's grid): :func:`planned_steps` at
+    :func:`pitchroll.base.limits.step_seconds`."""
+    from pitchroll.base.limits import step_seconds
+
+    total = 0.0
+    for road in profiles:
+        for speed in speeds_m_s:
+            steps, dof = planned_steps(vehicle, model, road.n_samples, road.dx_m, speed,
+                                       periodic=periodic)
+            total += points_per_speed * step_seconds(steps, dof)
+    return total
+
+
 def simulate(
     profile: RoadProfile,
     vehicle: Vehicle,

@@ -192,7 +192,7 @@ def _check_work(profile: RoadProfile, fleet: Fleet, n_cases: int) -> None:
     loads along the road. A nonlinear type is costed by its integration steps at its mean
     speed (:func:`pitchroll.solvers.nonlinear.planned_steps`), the others as spectral
     solves; the message names the fleet's dearest solver."""
-    from pitchroll.base.limits import check_work, estimate_work, step_seconds
+    from pitchroll.base.limits import check_work, estimate_work
 
     wheels = sum(len(e.cases) * e.description.n_wheels for e in fleet.entries)
     mean_wheels = wheels / max(n_cases, 1)
@@ -203,12 +203,11 @@ def _check_work(profile: RoadProfile, fleet: Fleet, n_cases: int) -> None:
         if not e.cases:
             continue
         if case_solver(e) == "nonlinear":
-            from pitchroll.solvers.nonlinear import planned_steps
+            from pitchroll.solvers.nonlinear import planned_seconds
 
             speed = float(np.mean([c.speed_m_s for c in e.cases]))
-            steps, dof = planned_steps(e.description, None, profile.n_samples, profile.dx_m,
-                                       speed)
-            seconds += len(e.cases) * step_seconds(steps, dof)
+            seconds += planned_seconds(e.description, None, [profile], [speed],
+                                       len(e.cases))
         else:
             seconds += estimate_work(len(e.cases), profile.n_samples, "spectral",
                                      e.description.n_wheels)

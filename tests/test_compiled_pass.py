@@ -5,6 +5,7 @@ checks are the library's numpy pass and, through it, the plain solve of the whol
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
 from typing import Any
@@ -58,9 +59,10 @@ def test_compiled_pass_is_the_library_pass(name: str, boundary: str, road: RoadP
 
 
 def test_compiled_pass_linearised_elements_and_sweeps(road: RoadProfile) -> None:
-    """A leaf spring's linearised element (the equivalent's k_e + a i w / (i w + b) with a
-    stuck pack's b = 0 at w = 0), and several parameter sets at once, with inputs shared
-    and not (a sweep of the wheelbase moves the wheels)."""
+    """A leaf spring's linearised element (the equivalent's k_e + a i w / (i w + b); the
+    corners without one carry b = 0, a = 0: the stuck pack, b = 0 with a > 0, is the next
+    test's), and several parameter sets at once, with inputs shared and not (a sweep of
+    the wheelbase moves the wheels)."""
     v = assemble(load_whole_vehicle("rigid-2axle-steel-leaf"))
     lib = linearised.run_solver(road, v, 20.0, histories=False)
     same(compiled(linearised.run_solver, road, v, 20.0, histories=False), lib)
@@ -71,3 +73,47 @@ def test_compiled_pass_linearised_elements_and_sweeps(road: RoadProfile) -> None
         _, got_points = compiled(multibody.sweep_points, road, desc, 20.0, grid)
         for a, b in zip(got_points, lib_points, strict=True):
             same(a, b)
+
+
+def test_compiled_pass_stuck_pack_and_pivoting_fallback(road: RoadProfile) -> None:
+    """A stuck pack (a linearised element with b = 0 and a > 0: a spring a for w > 0, no
+    force in the mean bin), which the leaf-spring truck's run does not reach (its b = 0 kind
+    has no element, a = 0); and the kernel's fallback to partial pivoting, taken in every
+    bin with a changed pivot when the floor is raised past any pivot (it is taken nowhere
+    on the presets at the library's floor), against the library's pass at its own floor."""
+    v = assemble(load_whole_vehicle("vbi2d-2a3-3d"))
+    eq = np.zeros((len(v.corner_wheels), 3))
+    eq[:, 0], eq[:, 1] = 1e5, 4e5  # k_e, a; b = 0: stuck
+    eq[::3, 2] = 150.0  # and some sliding ones
+    stuck = dataclasses.replace(v, corner_equivalent=eq)
+    lib = multibody.analyze(road, stuck, 20.0, histories=False)
+    assert not np.allclose(lib.force_std_N,
+                           multibody.analyze(road, v, 20.0, histories=False).force_std_N)
+    same(compiled(multibody.analyze, road, stuck, 20.0, histories=False), lib)
+    for name in ("vbi2d-2a3-3d", "rigid-3axle-tandem"):
+        w = assemble(load_whole_vehicle(name))
+        lib = multibody.analyze(road, w, 20.0, histories=False)
+        with mock.patch.object(compiled_pass, "PIVOT_FLOOR", 1e3):
+            got = compiled(multibody.analyze, road, w, 20.0, histories=False)
+        same(got, lib)
+        for a, b in zip(got.extras["bodies"], lib.extras["bodies"], strict=True):
+            for key, value in b.items():
+                if isinstance(value, float):
+                    assert a[key] == pytest.approx(value, rel=1e-10, abs=1e-12), key
+
+
+def test_compiled_pivoting_solve_is_a_pivoting_solve() -> None:
+    """The fallback's solver against numpy's on complex-symmetric systems, one with a zero
+    leading pivot (elimination without pivoting divides by it)."""
+    rng = np.random.default_rng(3)
+    for n in (1, 3, 7):
+        for zero_first in (False, True):
+            a = rng.normal(size=(n, n)) + 1j * rng.normal(size=(n, n))
+            a = a + a.T
+            if zero_first and n > 1:
+                a[0, 0] = 0.0
+            b = rng.normal(size=n) + 1j * rng.normal(size=n)
+            x = np.empty(n, dtype=complex)
+            upper = np.triu(a)
+            compiled_pass._pivoting_solve(upper, b.copy(), x)
+            np.testing.assert_allclose(x, np.linalg.solve(a, b), rtol=1e-10, atol=0)

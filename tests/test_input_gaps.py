@@ -87,12 +87,15 @@ def test_an_empty_output_name_is_named_as_such(args: tuple[str, ...], road: Path
 
 
 # ------------------------------------------------- a full standard output is named
-def test_a_full_standard_output_is_named() -> None:
-    """``> /dev/full`` (a full disk under ``> file``) said only "No space left on device"."""
+@pytest.mark.parametrize("args", [("vehicle", "list"), ("--help",), ("--version",),
+                                  ("synth", "--help")])
+def test_a_full_standard_output_is_named(args: tuple[str, ...]) -> None:
+    """``> /dev/full`` (a full disk under ``> file``) said only "No space left on device";
+    what click prints itself (``--help``, ``--version``) ended in a traceback."""
     if not Path("/dev/full").exists():
         pytest.skip("no /dev/full on this system")
     with open("/dev/full", "w") as full:
-        done = subprocess.run([sys.executable, "-m", "pitchroll", "vehicle", "list"],
+        done = subprocess.run([sys.executable, "-m", "pitchroll", *args],
                               stdout=full, stderr=subprocess.PIPE, text=True, check=False)
     assert done.returncode == 2, done.stderr
     lines = [ln for ln in done.stderr.splitlines() if ln.strip()]

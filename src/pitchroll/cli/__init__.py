@@ -72,6 +72,13 @@ class _Group(click.Group):
             from pitchroll.cli._common import quiet_broken_pipe
 
             quiet_broken_pipe()
+        except OSError as exc:  # writing what click prints itself (--help, --version)
+            from pitchroll.cli._common import fail, stdout_failure
+
+            line = stdout_failure(exc)
+            if line is None:
+                raise
+            fail(line)
         except _NO_ARGS_IS_HELP as exc:  # `pitchroll`, `pitchroll vehicle`: the help, as click
             exc.show()  # prints it (on stderr, exit status 2), not squeezed into one line
             sys.exit(exc.exit_code)

@@ -148,6 +148,20 @@ def _from_stdout(exc: BaseException) -> bool:
     return False
 
 
+def stdout_failure(exc: BaseException) -> str | None:
+    """The one error line (without ``pitchroll: error:``) for an OS error in writing
+    standard output (:func:`_from_stdout`), None for any other error. Used by
+    :func:`handle_errors` and by the group for what click prints itself (``--help``,
+    ``--version``)."""
+    if not isinstance(exc, OSError) or exc.filename is not None or not _from_stdout(exc):
+        return None
+    import errno
+
+    full = exc.errno in (errno.ENOSPC, getattr(errno, "EDQUOT", errno.ENOSPC))
+    return (f"standard output: {exc.strerror or exc} (the text printed there is incomplete"
+            + ("; redirect it to a disk with room)" if full else ")"))
+
+
 def handle_errors(func: F) -> F:
     """Turn pitchroll's errors (ValueError subclasses) and OS errors into exit status 2."""
 
@@ -172,9 +186,9 @@ def handle_errors(func: F) -> F:
         except BrokenPipeError:
             quiet_broken_pipe()
         except (PitchrollError, OSError) as exc:  # the explorer says it the same way
-            if isinstance(exc, OSError) and exc.filename is None and _from_stdout(exc):
-                fail(f"standard output: {exc.strerror or exc} (the table or JSON printed "
-                     "there is incomplete; redirect it to a disk with room)")
+            line = stdout_failure(exc)
+            if line is not None:
+                fail(line)
             fail(one_line(exc, odd) or type(exc).__name__)
         except MemoryError:
             fail("out of memory: the input is too large for this machine (see "

@@ -143,17 +143,23 @@ run()
 """
 
 
-def process_cost(path: Path, compiled: bool) -> tuple[float, float]:
-    """Wall time [s] and peak resident memory [MiB] of one whole analyze process."""
+def process_cost(path: Path, compiled: bool) -> tuple[float, float, float]:
+    """Wall time [s], CPU time [s] (user + system, which a busy machine inflates less) and
+    peak resident memory [MiB] of one whole analyze process."""
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     done = subprocess.run([sys.executable, "-c", RUNNER, "compiled" if compiled else "plain",
                            str(Path(__file__).parent), str(path), "--vehicle", "vbi2d-2a3-3d",
                            "--speed", "80"], capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     rss = [line for line in done.stderr.splitlines() if line.startswith("maxrss")]
     if done.returncode != 0 or not rss:
         raise RuntimeError(done.stderr)
-    return wall, int(rss[-1].split()[1]) / 1024
+    return wall, cpu, int(rss[-1].split()[1]) / 1024
 
 
 def compiled_alternative(road: Any, v: Any, lsim_run: Callable[[], Any]) -> None:
@@ -191,13 +197,16 @@ def compiled_alternative(road: Any, v: Any, lsim_run: Callable[[], Any]) -> None
           f"agree to {agree:.1e}, lift-off fractions to {lift:.1e}")
     with tempfile.TemporaryDirectory() as tmp:
         path = write_road(Path(tmp) / "road.csv", road.n_samples)
-        cost = {k: min(process_cost(path, k == "compiled") for _ in range(3))
-                for k in ("plain", "compiled")}
-    (w_p, m_p), (w_c, m_c) = cost["plain"], cost["compiled"]
-    print(f"    whole analyze process: {w_c:.2f} s and {m_c:.0f} MiB peak with it, "
-          f"{w_p:.2f} s and {m_p:.0f} MiB without: loading the compiler costs "
-          f"{w_c - w_p:+.2f} s and {m_c - m_p:+.0f} MiB, {(w_c - w_p) / (t_p - t_c):.0f} "
-          "analyses' worth of what it saves")
+        measured: dict[str, list[tuple[float, float, float]]] = {"plain": [], "compiled": []}
+        for _ in range(3):  # in alternation: the same load on both
+            for k in measured:
+                measured[k].append(process_cost(path, k == "compiled"))
+    cost = {k: tuple(min(x[i] for x in r) for i in range(3)) for k, r in measured.items()}
+    (w_p, u_p, m_p), (w_c, u_c, m_c) = cost["plain"], cost["compiled"]
+    print(f"    whole analyze process: {w_c:.2f} s (CPU {u_c:.2f} s) and {m_c:.0f} MiB peak "
+          f"with it, {w_p:.2f} s (CPU {u_p:.2f} s) and {m_p:.0f} MiB without: loading the "
+          f"compiler costs {w_c - w_p:+.2f} s (CPU {u_c - u_p:+.2f} s) and {m_c - m_p:+.0f} "
+          f"MiB, {(w_c - w_p) / (t_p - t_c):.0f} analyses' worth of what it saves")
 
 
 def main() -> None:

@@ -112,6 +112,17 @@ def test_a_distance_header_in_feet_scales_the_distances(tmp_path: Path) -> None:
     assert feet.dx_m == pytest.approx(0.3048 * metres.dx_m, rel=1e-12)
 
 
+@pytest.mark.parametrize("header", ["elevation_mm", "distance_m;left_mm", "distance_ft left_mm"])
+def test_a_header_that_does_not_name_every_column_leaves_the_distances_alone(
+        header: str, tmp_path: Path) -> None:
+    """A header of one name (a lone elevation name, or names split by another delimiter than
+    the data's) had its suffix taken as the distance column's unit: 29.9 m read as 0.03 m."""
+    got = read_profile(_profile(tmp_path / "one.csv", header))
+    want = read_profile(_profile(tmp_path / "m.csv", "distance_m,left_m"))
+    assert got.length_m == pytest.approx(want.length_m, rel=1e-12)
+    np.testing.assert_array_equal(got.elevation_m, want.elevation_m)
+
+
 def test_elevation_columns_of_different_units_are_refused(tmp_path: Path) -> None:
     """``left_mm,right_m`` read both columns as millimetres (the right track 1000x small)."""
     path = tmp_path / "mixed.csv"

@@ -563,7 +563,12 @@ def _to_profile(
     elevations are scaled in place and frozen: the profile holds them without a copy)."""
     ncol = z.shape[0] + 1
     unit, unit_source = _unit_of(p, header[1:] if header else [], units, "units")
-    distance, _ = _unit_of(p, header[:1] if header else [], distance_units, "distance units")
+    # the first name is the distance column's only in a header that names every column: a
+    # lone "elevation_mm", or "distance_m;left_mm" over comma-separated data (one name),
+    # says nothing of the distances
+    named = header is not None and len(header) == ncol
+    distance, _ = _unit_of(p, header[:1] if named and header else [], distance_units,
+                           "distance units")
     dfactor, zfactor = UNIT_FACTORS[distance], UNIT_FACTORS[unit]
     if dfactor != 1.0:
         x = x * dfactor

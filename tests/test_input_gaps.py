@@ -178,3 +178,23 @@ def test_a_vehicle_that_does_not_fit_the_road_is_one_line(command: str, tmp_path
     assert ok.exit_code == 0, ok.output
     said = [ln for ln in ok.stderr.splitlines() if ln.startswith("pitchroll: warning:")]
     assert "bridged gap" in said[0] and any("excites only up to" in ln for ln in said[1:])
+
+
+@pytest.mark.parametrize("args", [
+    ("sweep", "--speed", "80", "--model", "bicycle", "--beta", "0.1:1:3"),
+    ("fleet", "--out", "f"),
+    ("life", "--structure", "thin", "--out", "l"),
+])
+def test_a_window_that_misses_a_later_profile_is_one_line(args: tuple[str, ...],
+                                                          tmp_path: Path) -> None:
+    """Several profiles: the first one's bridged gap was said before the second one's
+    refused window (two lines); nothing is written."""
+    long = _profile(tmp_path / "long.csv", "distance_m,elevation_m", n=2000, gap=50)
+    short = _profile(tmp_path / "short.csv", "distance_m,elevation_m", n=1000)
+    line = one_error(invoke(args[0], long, short, *args[1:], "--start", "120", cwd=tmp_path))
+    assert "short.csv: --start 120 m lies outside the record" in line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["long.csv", "short.csv"]
+    if args[0] == "sweep":  # the window fits both: the gap said, once
+        ok = invoke(args[0], long, short, *args[1:], "--start", "10")
+        assert ok.exit_code == 0, ok.output
+        assert ok.stderr.count("bridged gap") == 1, ok.stderr

@@ -15,6 +15,7 @@ from pitchroll.cli._common import (
     cap_workers,
     emit_json,
     handle_errors,
+    held_warnings,
     profile_options,
     profile_reading,
     progress_bars,
@@ -146,13 +147,16 @@ def command(profiles: tuple[str, ...], fleet_path: str | None, out_dir: str, exp
     fleet = fleet_for(fleet_path, []) if fleet_path is not None else None
     check_outputs(folders=[("--out", out)], inputs=inputs)  # + its vehicles
     roads, said = [], []
-    for p in profiles:  # all read before any solving; what reading said goes in the summary
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            roads.append(read_profile_file(p, units))
-        for w in caught:
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-        said.append([str(w.message) for w in caught])
+    # every profile read before any warning is said: a window that misses a later one
+    # is one error line
+    with held_warnings():
+        for p in profiles:  # all before any solving; what reading said goes in the summary
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                roads.append(read_profile_file(p, units))
+            for w in caught:
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            said.append([str(w.message) for w in caught])
     if fleet is None:
         fleet = fleet_for(None, roads)
     footprint = footprint_from_context()

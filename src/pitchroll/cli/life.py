@@ -14,6 +14,7 @@ from pitchroll.base.numbers import NUMBER
 from pitchroll.cli._common import (
     emit_json,
     handle_errors,
+    held_warnings,
     profile_options,
     progress_bars,
     quiet_option,
@@ -96,13 +97,16 @@ def command(profiles: tuple[str, ...], fleet_path: str | None, structure_spec: s
     structure = load_structure(structure_spec)
     model = response_model(structure)
     roads, said = [], []
-    for p in profiles:  # all read before any solving
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            roads.append(read_profile_file(p, units))
-        for w in caught:
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-        said.append([str(w.message) for w in caught])
+    # every profile read before any warning is said: a window that misses a later one
+    # is one error line
+    with held_warnings():
+        for p in profiles:  # all read before any solving
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                roads.append(read_profile_file(p, units))
+            for w in caught:
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            said.append([str(w.message) for w in caught])
     if fleet is None:  # the bundled example fleet (counts per day) for the roads' tracks
         fleet = fleet_for(None, roads)
     footprint = footprint_from_context()

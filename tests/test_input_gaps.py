@@ -198,3 +198,23 @@ def test_a_window_that_misses_a_later_profile_is_one_line(args: tuple[str, ...],
         ok = invoke(args[0], long, short, *args[1:], "--start", "10")
         assert ok.exit_code == 0, ok.output
         assert ok.stderr.count("bridged gap") == 1, ok.stderr
+
+
+@pytest.mark.parametrize("args", [
+    ("batch", "--speed", "80", "--model", "quarter"),
+    ("fleet",),
+    ("life", "--structure", "thin"),
+    ("report",),
+    ("demo",),
+])
+def test_an_empty_output_folder_is_named_as_such(args: tuple[str, ...], tmp_path: Path
+                                                 ) -> None:
+    """The folder outputs were checked as ``Path("")``, the working folder: ``--out .: is the
+    working folder``, and ``batch --out ''`` in an empty folder wrote its run there."""
+    road = _profile(tmp_path / "road.csv", "distance_m,elevation_m", n=2000)
+    work = tmp_path / "work"
+    work.mkdir()
+    profile = () if args[0] == "demo" else (road,)
+    line = one_error(invoke(args[0], *profile, *args[1:], "--out", "", cwd=work))
+    assert "--out: the folder name is empty" in line
+    assert list(work.iterdir()) == []

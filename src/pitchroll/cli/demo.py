@@ -74,7 +74,7 @@ def command(out_dir: str, quiet: bool, list_only: bool) -> None:
     from pitchroll.outputs.report import MARKER, _check_target, _move_into_place, write_report
 
     target = Path(out_dir)
-    check_outputs(folders=[("--out", target)])
+    check_outputs(folders=[("--out", out_dir)])
     _check_target(target)
     parent = target.parent if str(target.parent) else Path(".")
     vehicles = demo_vehicles()

@@ -142,10 +142,10 @@ def command(profiles: tuple[str, ...], fleet_path: str | None, out_dir: str, exp
     out = Path(out_dir)
     inputs = [*profiles, *([fleet_path] if fleet_path is not None else [])]
     # not ., .., /, nor a folder holding an input; not a folder of someone else's files
-    check_outputs(folders=[("--out", out)], inputs=inputs)
+    check_outputs(folders=[("--out", out_dir)], inputs=inputs)
     check_output_folder(out)
     fleet = fleet_for(fleet_path, []) if fleet_path is not None else None
-    check_outputs(folders=[("--out", out)], inputs=inputs)  # + its vehicles
+    check_outputs(folders=[("--out", out_dir)], inputs=inputs)  # + its vehicles
     roads, said = [], []
     # every profile read before any warning is said: a window that misses a later one
     # is one error line

@@ -85,12 +85,12 @@ def command(profiles: tuple[str, ...], fleet_path: str | None, structure_spec: s
     structure_inputs = [structure_spec] if Path(structure_spec).exists() else []
     fleet_inputs = [fleet_path] if fleet_path is not None else []
     # not ., .., /, nor a folder holding an input; not a folder of someone else's files
-    check_outputs(folders=[("--out", out)], inputs=[*profiles, *fleet_inputs,
-                                                    *structure_inputs])
+    check_outputs(folders=[("--out", out_dir)], inputs=[*profiles, *fleet_inputs,
+                                                        *structure_inputs])
     check_output_folder(out)
     fleet = load_fleet(fleet_path) if fleet_path is not None else None
-    check_outputs(folders=[("--out", out)], inputs=[*profiles, *fleet_inputs,
-                                                    *structure_inputs])
+    check_outputs(folders=[("--out", out_dir)], inputs=[*profiles, *fleet_inputs,
+                                                        *structure_inputs])
     if fleet is not None and fleet.per != "day":
         raise OptionError(f"{fleet_path}: the life needs passages per day: give every "
                           "[[fleet.vehicle]] a count, not a share")

@@ -192,7 +192,7 @@ def write_report(
     from pitchroll.vehicles.seed_models import seed_family
 
     target = Path(out_dir)
-    check_outputs(folders=[("--out", target)], inputs=[Path(str(p)) for p in profile_paths])
+    check_outputs(folders=[("--out", out_dir)], inputs=[Path(str(p)) for p in profile_paths])
     _check_target(target)
     if not (isinstance(speed_m_s, (int, float)) and math.isfinite(speed_m_s) and speed_m_s > 0):
         raise OptionError(f"speed must be a number > 0 m/s, got {speed_m_s!r}")

@@ -123,6 +123,8 @@ def check_output_folder(path: str | Path, params: RunParameters) -> None:
         is not writable, not empty and not a batch, or a batch made with other
         parameters.
     """
+    if not os.fspath(path):  # Path("") is the working folder: the batch would write there
+        raise OptionError("--out: the folder name is empty; give an output folder")
     p = Path(path)
     check_name(p, "--out")
     refuse_broken_link(p, "--out")

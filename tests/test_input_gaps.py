@@ -87,12 +87,15 @@ def test_an_empty_output_name_is_named_as_such(args: tuple[str, ...], road: Path
 
 
 # ------------------------------------------------- a full standard output is named
-def test_a_full_standard_output_is_named() -> None:
-    """``> /dev/full`` (a full disk under ``> file``) said only "No space left on device"."""
+@pytest.mark.parametrize("args", [("vehicle", "list"), ("--help",), ("--version",),
+                                  ("synth", "--help")])
+def test_a_full_standard_output_is_named(args: tuple[str, ...]) -> None:
+    """``> /dev/full`` (a full disk under ``> file``) said only "No space left on device";
+    what click prints itself (``--help``, ``--version``) ended in a traceback."""
     if not Path("/dev/full").exists():
         pytest.skip("no /dev/full on this system")
     with open("/dev/full", "w") as full:
-        done = subprocess.run([sys.executable, "-m", "pitchroll", "vehicle", "list"],
+        done = subprocess.run([sys.executable, "-m", "pitchroll", *args],
                               stdout=full, stderr=subprocess.PIPE, text=True, check=False)
     assert done.returncode == 2, done.stderr
     lines = [ln for ln in done.stderr.splitlines() if ln.strip()]
@@ -107,6 +110,17 @@ def test_a_distance_header_in_feet_scales_the_distances(tmp_path: Path) -> None:
     metres = read_profile(_profile(tmp_path / "m.csv", "distance_m,left_m"))
     assert feet.length_m == pytest.approx(0.3048 * metres.length_m, rel=1e-12)
     assert feet.dx_m == pytest.approx(0.3048 * metres.dx_m, rel=1e-12)
+
+
+@pytest.mark.parametrize("header", ["elevation_mm", "distance_m;left_mm", "distance_ft left_mm"])
+def test_a_header_that_does_not_name_every_column_leaves_the_distances_alone(
+        header: str, tmp_path: Path) -> None:
+    """A header of one name (a lone elevation name, or names split by another delimiter than
+    the data's) had its suffix taken as the distance column's unit: 29.9 m read as 0.03 m."""
+    got = read_profile(_profile(tmp_path / "one.csv", header))
+    want = read_profile(_profile(tmp_path / "m.csv", "distance_m,left_m"))
+    assert got.length_m == pytest.approx(want.length_m, rel=1e-12)
+    np.testing.assert_array_equal(got.elevation_m, want.elevation_m)
 
 
 def test_elevation_columns_of_different_units_are_refused(tmp_path: Path) -> None:
@@ -164,3 +178,43 @@ def test_a_vehicle_that_does_not_fit_the_road_is_one_line(command: str, tmp_path
     assert ok.exit_code == 0, ok.output
     said = [ln for ln in ok.stderr.splitlines() if ln.startswith("pitchroll: warning:")]
     assert "bridged gap" in said[0] and any("excites only up to" in ln for ln in said[1:])
+
+
+@pytest.mark.parametrize("args", [
+    ("sweep", "--speed", "80", "--model", "bicycle", "--beta", "0.1:1:3"),
+    ("fleet", "--out", "f"),
+    ("life", "--structure", "thin", "--out", "l"),
+])
+def test_a_window_that_misses_a_later_profile_is_one_line(args: tuple[str, ...],
+                                                          tmp_path: Path) -> None:
+    """Several profiles: the first one's bridged gap was said before the second one's
+    refused window (two lines); nothing is written."""
+    long = _profile(tmp_path / "long.csv", "distance_m,elevation_m", n=2000, gap=50)
+    short = _profile(tmp_path / "short.csv", "distance_m,elevation_m", n=1000)
+    line = one_error(invoke(args[0], long, short, *args[1:], "--start", "120", cwd=tmp_path))
+    assert "short.csv: --start 120 m lies outside the record" in line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["long.csv", "short.csv"]
+    if args[0] == "sweep":  # the window fits both: the gap said, once
+        ok = invoke(args[0], long, short, *args[1:], "--start", "10")
+        assert ok.exit_code == 0, ok.output
+        assert ok.stderr.count("bridged gap") == 1, ok.stderr
+
+
+@pytest.mark.parametrize("args", [
+    ("batch", "--speed", "80", "--model", "quarter"),
+    ("fleet",),
+    ("life", "--structure", "thin"),
+    ("report",),
+    ("demo",),
+])
+def test_an_empty_output_folder_is_named_as_such(args: tuple[str, ...], tmp_path: Path
+                                                 ) -> None:
+    """The folder outputs were checked as ``Path("")``, the working folder: ``--out .: is the
+    working folder``, and ``batch --out ''`` in an empty folder wrote its run there."""
+    road = _profile(tmp_path / "road.csv", "distance_m,elevation_m", n=2000)
+    work = tmp_path / "work"
+    work.mkdir()
+    profile = () if args[0] == "demo" else (road,)
+    line = one_error(invoke(args[0], *profile, *args[1:], "--out", "", cwd=work))
+    assert "--out: the folder name is empty" in line
+    assert list(work.iterdir()) == []

@@ -14,6 +14,7 @@ from pitchroll.base.numbers import NUMBER
 from pitchroll.cli._common import (
     emit_json,
     handle_errors,
+    held_warnings,
     profile_options,
     progress_bars,
     quiet_option,
@@ -84,25 +85,28 @@ def command(profiles: tuple[str, ...], fleet_path: str | None, structure_spec: s
     structure_inputs = [structure_spec] if Path(structure_spec).exists() else []
     fleet_inputs = [fleet_path] if fleet_path is not None else []
     # not ., .., /, nor a folder holding an input; not a folder of someone else's files
-    check_outputs(folders=[("--out", out)], inputs=[*profiles, *fleet_inputs,
-                                                    *structure_inputs])
+    check_outputs(folders=[("--out", out_dir)], inputs=[*profiles, *fleet_inputs,
+                                                        *structure_inputs])
     check_output_folder(out)
     fleet = load_fleet(fleet_path) if fleet_path is not None else None
-    check_outputs(folders=[("--out", out)], inputs=[*profiles, *fleet_inputs,
-                                                    *structure_inputs])
+    check_outputs(folders=[("--out", out_dir)], inputs=[*profiles, *fleet_inputs,
+                                                        *structure_inputs])
     if fleet is not None and fleet.per != "day":
         raise OptionError(f"{fleet_path}: the life needs passages per day: give every "
                           "[[fleet.vehicle]] a count, not a share")
     structure = load_structure(structure_spec)
     model = response_model(structure)
     roads, said = [], []
-    for p in profiles:  # all read before any solving
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            roads.append(read_profile_file(p, units))
-        for w in caught:
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-        said.append([str(w.message) for w in caught])
+    # every profile read before any warning is said: a window that misses a later one
+    # is one error line
+    with held_warnings():
+        for p in profiles:  # all read before any solving
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                roads.append(read_profile_file(p, units))
+            for w in caught:
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            said.append([str(w.message) for w in caught])
     if fleet is None:  # the bundled example fleet (counts per day) for the roads' tracks
         fleet = fleet_for(None, roads)
     footprint = footprint_from_context()

@@ -218,3 +218,16 @@ def test_an_empty_output_folder_is_named_as_such(args: tuple[str, ...], tmp_path
     line = one_error(invoke(args[0], *profile, *args[1:], "--out", "", cwd=work))
     assert "--out: the folder name is empty" in line
     assert list(work.iterdir()) == []
+
+
+def test_an_unawaited_coroutine_after_ctrl_c_is_not_a_users_warning(capsys) -> None:  # type: ignore[no-untyped-def]
+    """Ctrl-C in a batch on the embedded Dask cluster once printed asyncio's "coroutine
+    'Future._result' was never awaited" after the interrupt's line (a busy machine); other
+    warnings still show."""
+    from pitchroll.cli._common import _show_warning
+
+    _show_warning(RuntimeWarning("coroutine 'Future._result' was never awaited"),
+                  RuntimeWarning, "x.py", 1)
+    assert capsys.readouterr().err == ""
+    _show_warning(RuntimeWarning("something else"), RuntimeWarning, "x.py", 1)
+    assert capsys.readouterr().err == "pitchroll: warning: something else\n"

@@ -41,6 +41,8 @@ def _show_warning(
 ) -> None:
     if issubclass(category, RuntimeWarning) and _NUMPY_FLOATING.match(str(message)):
         return  # numpy's raw floating-point notices: the finite checks of results speak
+    if issubclass(category, RuntimeWarning) and _UNAWAITED.match(str(message)):
+        return  # Dask's event loop cut short by Ctrl-C: its line is "interrupted ..."
     text = str(message)
     if any(ord(c) < 32 for c in text):  # a file name with a line break: still one line
         text = text.encode("unicode_escape").decode("ascii", "backslashreplace")
@@ -49,6 +51,10 @@ def _show_warning(
 
 #: numpy's floating-point RuntimeWarnings ("invalid value encountered in subtract" ...).
 _NUMPY_FLOATING = re.compile(r"(invalid value|divide by zero|overflow|underflow) encountered")
+#: asyncio's notice of a coroutine a Ctrl-C left unawaited in Dask's event loop (pitchroll
+#: has no coroutines of its own): seen once in tests/test_batch.py's Ctrl-C test on a busy
+#: machine, as a second line after the interrupt's one.
+_UNAWAITED = re.compile(r"coroutine '[^']*' was never awaited")
 
 
 #: Exit status after the reader of stdout went away (``pitchroll demo --list | head -1``):

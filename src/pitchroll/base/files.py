@@ -471,6 +471,7 @@ def check_outputs(
                 "output file name"
             )
         _check_parent(option, path)
+        _check_replaceable(option, path)
         for p in ins:
             if _same(path, p):
                 raise OptionError(
@@ -513,6 +514,16 @@ def _check_parent(option: str, path: Path) -> None:
         raise OptionError(f"{option} {quoted(path)}: the folder {quoted(parent)} is not writable")
 
 
+def _check_replaceable(option: str, path: Path) -> None:
+    """Refuse an existing output file that its owner made read-only: the file is replaced
+    by renaming a new one over it, which its write protection would not stop."""
+    if path.is_file() and not os.access(path, os.W_OK):
+        raise OptionError(
+            f"{option} {quoted(path)}: exists and is read-only; pitchroll does not replace a "
+            "write-protected file: make it writable or give another output file name"
+        )
+
+
 def _check_distinct(option: str, path: Path, seen: list[tuple[str, Path]]) -> None:
     for other_option, other in seen:
         if _same(path, other) or _inside(path, other) or _inside(other, path):
@@ -546,6 +557,10 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
         raise OptionError(f"{quoted(target)}: the folder {quoted(parent)} does not exist")
+    if target.is_file() and not os.access(target, os.W_OK):  # checked before, too
+        raise OptionError(f"{quoted(target)}: exists and is read-only; pitchroll does not "
+                          "replace a write-protected file: make it writable or give another "
+                          "output file name")
     try:
         fd, tmp = tempfile.mkstemp(dir=parent, prefix=f".{target.name}.", suffix=target.suffix)
     except OSError as exc:  # name the file the user asked for, not our temporary one
@@ -669,6 +684,8 @@ def check_output_folder(target: str | Path, option: str = "--out") -> None:
         if not target.is_dir():
             raise OptionError(
                 f"{option} {quoted(target)}: exists and is not a folder; give a report folder")
+        if not os.access(target, os.W_OK | os.X_OK):  # its owner's protection: not replaced
+            raise OptionError(f"{option} {quoted(target)}: the folder is not writable")
         if any(target.iterdir()) and not (target / FOLDER_MANIFEST).exists():
             raise OptionError(
                 f"{option} {quoted(target)}: folder exists, is not empty and is not a pitchroll "

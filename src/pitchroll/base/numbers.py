@@ -71,6 +71,10 @@ class _Number(click.ParamType):
 NUMBER = _Number()
 
 
+#: Most digits of a whole-number option (:class:`Count`) [-]: far beyond any range one has.
+MAX_COUNT_DIGITS = 30
+
+
 class Count(click.ParamType):
     """click's type of a whole number in ``[low, high]`` (``--workers N``, ``--threads N``):
     plain ASCII digits only, the range said in the option's help text, not as click's
@@ -89,7 +93,11 @@ class Count(click.ParamType):
             raw = str(value).strip()
             if not re.fullmatch(r"[+]?\d+", raw, re.ASCII):
                 self.fail(f"must be a whole number, got {value!r}", param, ctx)
-            number = int(raw)
+            digits = raw.lstrip("+").lstrip("0") or "0"
+            if len(digits) > MAX_COUNT_DIGITS:  # Python converts at most 4300 digits
+                self.fail(f"must be a whole number of at most {MAX_COUNT_DIGITS} digits, got "
+                          f"{len(digits)} digits", param, ctx)
+            number = int(digits)
         if number < self.low or (self.high is not None and number > self.high):
             allowed = (f"{self.low}-{self.high}" if self.high is not None
                        else f">= {self.low}")

@@ -145,6 +145,9 @@ def command_modules() -> dict[str, click.Command]:
 @click.version_option(package_name="pitchroll")
 def main() -> None:
     """Dynamic tire forces of heavy vehicles on pavements (two-contact pitch/roll model)."""
+    from pitchroll.base.caches import plot_config_folder
+
+    plot_config_folder()  # no notice of matplotlib's on stderr when HOME is not writable
 
 
 for _command in command_modules().values():

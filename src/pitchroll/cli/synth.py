@@ -10,6 +10,9 @@ from pitchroll.base.files import quoted
 from pitchroll.cli._common import fail, handle_errors
 from pitchroll.cli.iri import parse_number
 
+#: Most digits of a ``--seed`` [-]: Python's own limit on converting text to an integer.
+MAX_SEED_DIGITS = 4300
+
 
 @click.command("synth")
 @click.option("--class", "iso_class", default=None, metavar="A-H",
@@ -97,6 +100,9 @@ def command(
         text = seed.strip()
         if not (text.isascii() and text.isdigit()):  # not '１', '1_0' nor '-1'
             fail(f"--seed: got {seed!r}; allowed: a non-negative integer")
+        if len(text.lstrip("0")) > MAX_SEED_DIGITS:  # Python converts at most 4300 digits
+            fail(f"--seed: got {len(text)} digits; allowed: a non-negative integer of at most "
+                 f"{MAX_SEED_DIGITS} digits")
         seed_value = int(text)
         if seed_value is not None and seed_value < 0:
             fail(f"--seed: got {seed!r}; allowed: a non-negative integer")

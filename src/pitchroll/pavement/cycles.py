@@ -30,9 +30,12 @@ import rainflow
 from numba import njit, prange
 from numpy.typing import NDArray
 
+from pitchroll.base.caches import compiled_cache_for
 from pitchroll.pavement.transfer import PowerLaw
 
 FArray = NDArray[np.float64]
+
+compiled_cache_for(__file__)  # numba's cache needs a writable folder (base.caches)
 
 #: A cycle table: (start indices, end indices, counts), each (n_cycles,).
 Cycles = tuple[NDArray[np.int64], NDArray[np.int64], FArray]

@@ -65,8 +65,11 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
+from pitchroll.base.caches import compiled_cache_for
 from pitchroll.pavement.contacts import PassageTires, Tire
 from pitchroll.pavement.influence import InfluenceTable
+
+compiled_cache_for(__file__)  # numba's cache needs a writable folder (base.caches)
 
 FArray = NDArray[np.float64]
 

@@ -44,8 +44,11 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from pitchroll.base.caches import compiled_cache_for
 from pitchroll.solvers.band_limited import contact_spectra
 from pitchroll.solvers.nonlinear_system import ContactSystem
+
+compiled_cache_for(__file__)  # numba's cache needs a writable folder (base.caches)
 
 FArray = NDArray[np.float64]
 

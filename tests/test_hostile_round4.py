@@ -1,0 +1,226 @@
+"""Hostile input, round four: each case a real invocation that broke the promise.
+
+Bad input is one ``pitchroll: error:`` line and exit status 2, never a traceback; nothing of
+the user's replaced (a write-protected file or folder included); a machine whose HOME cannot
+be written runs every command as any other.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from pitchroll.cli import main
+from pitchroll.road.io import write_profile
+from pitchroll.road.synthetic import synthesize
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+
+
+def invoke(*args: object):  # type: ignore[no-untyped-def]
+    return CliRunner().invoke(main, [str(a) for a in args])
+
+
+def one_error(result) -> str:  # type: ignore[no-untyped-def]
+    assert result.exit_code == 2, result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit), \
+        result.exception
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("pitchroll: error:"), result.stderr
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def road(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("round4")
+    profile = synthesize(40.0, 0.05, iso_class="B", coherence="isotropic", seed=5,
+                         band_cycles_per_m=(0.05, 2.0))
+    write_profile(profile, folder / "road.csv")
+    return folder / "road.csv"
+
+
+# ------------------------------------------------- whole numbers beyond Python's 4300 digits
+@pytest.mark.parametrize("args", [
+    ("batch", "ROAD", "--speed", "80", "--model", "axle", "--out", "OUT", "--workers"),
+    ("fleet", "ROAD", "--out", "OUT", "--threads"),
+    ("suspension-test", "vbi2d-2a3-3d", "--axle"),
+    ("explore", "--no-browser", "--port"),
+])
+def test_a_whole_number_of_thousands_of_digits_is_one_line(road: Path, tmp_path: Path,
+                                                           args: tuple[str, ...]) -> None:
+    # int() of more than 4300 digits raised ValueError: a traceback in every Count option
+    given = [str(road) if a == "ROAD" else str(tmp_path / "out") if a == "OUT" else a
+             for a in args]
+    line = one_error(invoke(*given, "9" * 5000))
+    assert args[-1] in line and "digits" in line
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_seed_of_thousands_of_digits_is_one_line(tmp_path: Path) -> None:
+    out = tmp_path / "r.csv"
+    line = one_error(invoke("synth", "--class", "B", "--length", "100", "--dx", "0.1",
+                            "--out", out, "--seed", "9" * 5000))
+    assert "--seed" in line and "4300 digits" in line
+    assert not out.exists()
+    ok = invoke("synth", "--class", "B", "--length", "100", "--dx", "0.1", "--out", out,
+                "--seed", "9" * 4300)
+    assert ok.exit_code == 0, ok.output
+
+
+# --------------------------------------------------- another user, an unwritable HOME
+def _other_user() -> list[str] | None:
+    """The prefix that runs a command as a user without root's rights (nobody), or [] when
+    this process is no root already; None when neither is possible."""
+    if os.geteuid() != 0:
+        return []
+    if shutil.which("setpriv") is None:
+        return None
+    return ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"]
+
+
+def _as_other_user(folder: Path, *args: object, env: dict[str, str] | None = None
+                   ) -> subprocess.CompletedProcess[str]:
+    prefix = _other_user()
+    if prefix is None:
+        pytest.skip("needs setpriv to run as another user")
+    if prefix:
+        subprocess.run(["chown", "-R", "65534:65534", str(folder)], check=True)
+    environ = {k: v for k, v in os.environ.items()
+               if k not in ("NUMBA_CACHE_DIR", "MPLCONFIGDIR", "XDG_CACHE_HOME",
+                            "XDG_CONFIG_HOME")}
+    scratch = folder.parent / "tmp"  # the temporary directory, apart from the outputs
+    scratch.mkdir(exist_ok=True)
+    os.chmod(scratch, 0o777)
+    environ.update({"PYTHONPATH": str(SRC), "MPLBACKEND": "Agg", "TMPDIR": str(scratch)})
+    environ.update(env or {})
+    return subprocess.run([*prefix, sys.executable, "-m", "pitchroll", *map(str, args)],
+                          cwd=folder, env=environ, capture_output=True, text=True, timeout=600)
+
+
+@pytest.fixture
+def shared(road: Path) -> Iterator[tuple[Path, Path]]:
+    """A working folder the other user can reach (pytest's own is root's alone), with a copy
+    of the road."""
+    import tempfile
+
+    base = Path(tempfile.mkdtemp(prefix="pitchroll-round4-"))
+    os.chmod(base, 0o777)
+    folder = base / "work"
+    folder.mkdir()
+    os.chmod(folder, 0o777)
+    copy = folder / "road.csv"
+    shutil.copy(road, copy)
+    os.chmod(copy, 0o644)
+    try:
+        yield folder, copy
+    finally:
+        subprocess.run(["chmod", "-R", "u+rwx", str(base)], check=False)
+        shutil.rmtree(base, ignore_errors=True)
+
+
+def _one_error_line(proc: subprocess.CompletedProcess[str]) -> str:
+    assert proc.returncode == 2, proc.stderr
+    lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("pitchroll: error:"), proc.stderr
+    return lines[0]
+
+
+def test_compiled_solvers_run_without_a_writable_cache_folder(
+        shared: tuple[Path, Path]) -> None:
+    # numba found no folder to cache in (the sources not the user's, HOME not writable) and
+    # refused at import: a traceback from every nonlinear solve, life and fleet cycle count
+    if _other_user() == []:
+        pytest.skip("the sources are this user's: numba caches beside them")
+    folder, copy = shared
+    proc = _as_other_user(folder, "analyze", copy, "--speed", "80", "--model", "axle",
+                          "--solver", "nonlinear", "--json", env={"HOME": "/nonexistent"})
+    assert proc.returncode == 0, proc.stderr
+    assert "Traceback" not in proc.stderr and proc.stderr.strip() == ""
+
+
+def test_the_cache_folder_is_private_and_numba_is_told(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    from pitchroll.base import caches
+
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(caches, "_writable", lambda folder: str(folder).startswith(
+        str(tmp_path)))
+    monkeypatch.setattr(caches.tempfile, "gettempdir", lambda: str(tmp_path))
+    taken = tmp_path / f"pitchroll-numba-{os.getuid()}"
+    taken.mkdir(mode=0o777)
+    os.chmod(taken, 0o777)  # a folder anyone may write: not used
+    caches.compiled_cache_for("/nowhere/module.py")
+    chosen = Path(os.environ["NUMBA_CACHE_DIR"])
+    assert chosen.parent == tmp_path and chosen != taken
+    assert chosen.stat().st_mode & 0o077 == 0
+    import numba.core.config
+
+    assert numba.core.config.CACHE_DIR == str(chosen)
+
+
+def test_a_plot_with_an_unwritable_home_says_nothing_of_matplotlibs(
+        shared: tuple[Path, Path]) -> None:
+    # matplotlib said "Matplotlib created a temporary cache directory ..." on stderr
+    if _other_user() == []:
+        pytest.skip("needs a HOME this user cannot write")
+    folder, copy = shared
+    proc = _as_other_user(folder, "damage", copy, "--speed", "80", "--model", "axle",
+                          "--plot", "d.png", "--json", env={"HOME": "/root"})
+    assert proc.returncode == 0, proc.stderr
+    assert "atplotlib" not in proc.stderr, proc.stderr
+    assert (folder / "d.png").is_file()
+
+
+# ------------------------------------------------- write-protected outputs stay as they are
+def _protected(folder: Path, name: str) -> Path:
+    path = folder / name
+    path.write_text("precious\n")
+    if _other_user():
+        os.chown(path, 65534, 65534)
+    os.chmod(path, 0o444)
+    return path
+
+
+@pytest.mark.parametrize("args", [
+    ("synth", "--class", "B", "--length", "100", "--dx", "0.1", "--out", "PROTECTED.csv"),
+    ("analyze", "ROAD", "--speed", "80", "--model", "axle", "--histories", "PROTECTED.csv"),
+    ("sweep", "ROAD", "--model", "axle", "--speeds", "60,80", "--out", "PROTECTED.csv"),
+    ("damage", "ROAD", "--speed", "80", "--model", "axle", "--plot", "PROTECTED.png"),
+])
+def test_a_write_protected_output_file_is_not_replaced(shared: tuple[Path, Path],
+                                                       args: tuple[str, ...]) -> None:
+    # the new file was renamed over it: its write protection did not stop pitchroll
+    folder, copy = shared
+    name = next(a for a in args if a.startswith("PROTECTED"))
+    kept = _protected(folder, name)
+    given = [str(copy) if a == "ROAD" else a for a in args]
+    line = _one_error_line(_as_other_user(folder, *given))
+    assert name in line and "read-only" in line
+    assert kept.read_text() == "precious\n"
+    assert sorted(p.name for p in folder.iterdir()) == sorted([name, "road.csv"])
+
+
+@pytest.mark.parametrize("args", [
+    ("report", "ROAD", "--out", "ro", "-q"),
+    ("fleet", "ROAD", "--out", "ro", "-q"),
+])
+def test_a_write_protected_output_folder_is_not_replaced(shared: tuple[Path, Path],
+                                                         args: tuple[str, ...]) -> None:
+    # batch refused it; report, fleet and life swapped their own folder in its place
+    folder, copy = shared
+    ro = folder / "ro"
+    ro.mkdir()
+    if _other_user():
+        os.chown(ro, 65534, 65534)
+    os.chmod(ro, 0o555)
+    given = [str(copy) if a == "ROAD" else a for a in args]
+    line = _one_error_line(_as_other_user(folder, *given))
+    assert "--out ro" in line and "not writable" in line
+    assert ro.is_dir() and not any(ro.iterdir()) and (ro.stat().st_mode & 0o777) == 0o555

@@ -224,3 +224,53 @@ def test_a_write_protected_output_folder_is_not_replaced(shared: tuple[Path, Pat
     line = _one_error_line(_as_other_user(folder, *given))
     assert "--out ro" in line and "not writable" in line
     assert ro.is_dir() and not any(ro.iterdir()) and (ro.stat().st_mode & 0o777) == 0o555
+
+
+# ------------------------------------------ a header's units as people write them, or refused
+def _text_profile(path: Path, head: str) -> Path:
+    import numpy as np
+
+    x = np.arange(0.0, 60.0, 0.05)
+    rng = np.random.default_rng(1)
+    left, right = (rng.normal(0.0, 2.0, x.size).cumsum() * 0.05 for _ in range(2))  # [mm]
+    rows = "\n".join(f"{a:.4f},{b:.4f},{c:.4f}" for a, b, c in zip(x, left, right,
+                                                                    strict=True))
+    path.write_text(head + "\n" + rows + "\n")
+    return path
+
+
+def _iri(path: Path) -> list[float]:
+    import json
+
+    result = invoke("iri", path, "--json")
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)["segments"][0]["iri"]
+
+
+@pytest.mark.parametrize("head", [
+    "distance [m],left [mm],right [mm]",
+    "distance (m),left (mm),right (mm)",
+    '"distance_m","left_mm","right_mm"',
+    "distance_m,left_\u00b5m,right_\u00b5m",
+])
+def test_a_header_unit_in_brackets_quotes_or_micro_sign_is_used(tmp_path: Path,
+                                                                head: str) -> None:
+    # read as metres before: a profile in mm became 1000 times rougher, without a word
+    plain = _iri(_text_profile(tmp_path / "plain.csv", "distance_m,left_mm,right_mm"))
+    got = _iri(_text_profile(tmp_path / "odd.csv", head))
+    factor = 1e-3 if "\u00b5" in head else 1.0  # micrometres: 1000 times smaller
+    assert got == pytest.approx([v * factor for v in plain], rel=1e-9)
+
+
+def test_a_header_in_a_unit_the_reader_does_not_scale_is_refused(tmp_path: Path) -> None:
+    # distance_km was read as metres: every distance 1000 times too short
+    path = _text_profile(tmp_path / "km.csv", "distance_km,left_mm,right_mm")
+    line = one_error(invoke("iri", path))
+    assert "'distance_km'" in line and "km" in line and "allowed: m, mm" in line
+
+
+def test_a_name_that_only_looks_like_a_unit_is_still_a_name(tmp_path: Path) -> None:
+    path = _text_profile(tmp_path / "lane.csv", "distance_m,left_lane,right_lane")
+    from pitchroll.road.io import read_profile
+
+    assert read_profile(path).track_names == ("left_lane", "right_lane")

@@ -5,10 +5,11 @@ space (blanks and tabs). A semicolon-separated file with commas inside its field
 decimal comma (``1,25;0,0041``) and is read so (recorded in the metadata). Empty
 fields (and ``nan``) are missing values (bridged if short, see below). An optional header
 row (a first row whose fields are not all numbers); ``#`` starts a comment.
-Units: metres by default; ``units="mm"`` (or a header name ending in ``_mm``)
-scales the elevations, ``distance_units`` (or a distance header such as ``distance_ft``)
+Units: metres by default; ``units="mm"`` (or a header name ending in ``_mm``, or
+``left [mm]``, ``left (mm)``; quotes around a name dropped) scales the elevations, ``distance_units`` (or a distance header such as ``distance_ft``)
 the distances. A unit given that the header contradicts, or elevation columns of different
-units, are refused: the number would otherwise be off by the ratio of the two units.
+units, or a header in a unit of length not taken here (``distance_km``), are refused: the
+number would otherwise be off by the ratio of the two units.
 Irregular stations are resampled (see
 :meth:`pitchroll.road.profile.RoadProfile.from_samples`).
 
@@ -45,7 +46,15 @@ from pitchroll.road.profile import RoadProfile
 #: Elevation units the text reader accepts, with their factor to metres.
 UNIT_FACTORS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "um": 1e-6, "in": 0.0254, "ft": 0.3048}
 _SPLIT = re.compile(r"[,;\t ]+")
-_SUFFIX_UNIT = re.compile(r"_(m|mm|cm|um|in|ft)$", re.IGNORECASE)
+#: A unit written after a column's name: ``left_mm``, ``left [mm]``, ``left (mm)``,
+#: ``left_µm``; the name's quotes (``"left_mm"``) are not part of it.
+_NAME_UNIT = re.compile(r"^(?P<name>.*?)(?:_(?P<suffix>[a-zµμ]+)|\s*[\[(]\s*(?P<bracket>[^\])]*?)"
+                        r"\s*[\])])$", re.IGNORECASE)
+#: Other spellings of the units of :data:`UNIT_FACTORS`.
+_UNIT_ALIASES = {"µm": "um", "μm": "um"}
+#: Units of length a header may name that the text reader does not scale: refused, never
+#: read as metres (``distance_km`` would make every distance 1000 times too short).
+_OTHER_LENGTH_UNITS = ("km", "mi", "mil", "mils", "yd", "dm", "nm", "µ", "μ")
 #: Bytes sniffed for the layout (encoding, header, delimiter) [bytes].
 SNIFF_BYTES = 64 * 1024
 #: Bytes read and rewritten per chunk for pyarrow (and in the decimal-comma scan) [bytes].
@@ -524,11 +533,29 @@ def _has_decimal_comma_lines(p: Path, first: int) -> bool:
     return False
 
 
+def _name_unit(p: Path, name: str) -> tuple[str, str | None]:
+    """A header column's name without its quotes and unit, and the unit (a key of
+    :data:`UNIT_FACTORS`) or None when it names none; a unit of length the reader does
+    not take (km, mi ...) is refused, naming the column."""
+    bare = name.strip().strip("\"'").strip()
+    m = _NAME_UNIT.match(bare)
+    if m is None:
+        return bare, None
+    raw = m.group("suffix") if m.group("suffix") is not None else m.group("bracket")
+    unit = _UNIT_ALIASES.get(raw, raw).lower()
+    if unit in UNIT_FACTORS:
+        return m.group("name") or bare, unit
+    if unit in _OTHER_LENGTH_UNITS or raw in _OTHER_LENGTH_UNITS:
+        raise ProfileError(f"{p}: the header's column '{name}' is in '{raw}', a unit this "
+                           f"reader does not scale; allowed: {', '.join(UNIT_FACTORS)} (as "
+                           "left_mm or left [mm]); convert the column or the header")
+    return bare, None  # "left_lane", "left (filtered)": a name, no unit
+
+
 def _unit_of(p: Path, names: list[str], given: str | None, label: str) -> tuple[str, str]:
     """The unit of the columns `names` and where it came from: the one `given` (checked
     against the names' suffixes), else the suffixes' (one unit for all), else metres."""
-    said = [(name, m.group(1).lower()) for name in names
-            if (m := _SUFFIX_UNIT.search(name)) is not None]
+    said = [(name, u) for name in names if (u := _name_unit(p, name)[1]) is not None]
     units = {u for _, u in said}
     if len(units) > 1:
         shown = ", ".join(f"'{name}' ({u})" for name, u in said)
@@ -573,7 +600,7 @@ def _to_profile(
     names = None
     if header is not None and len(header) == ncol:
         # "left_mm" names the track "left"; the suffix is the unit, not part of the name
-        names = tuple(_SUFFIX_UNIT.sub("", h) or h for h in header[1:])
+        names = tuple(_name_unit(p, h)[0] or h for h in header[1:])
     return RoadProfile.from_samples(
         x,
         z,

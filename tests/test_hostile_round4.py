@@ -274,3 +274,18 @@ def test_a_name_that_only_looks_like_a_unit_is_still_a_name(tmp_path: Path) -> N
     from pitchroll.road.io import read_profile
 
     assert read_profile(path).track_names == ("left_lane", "right_lane")
+
+
+# ------------------------------------------------ one sweep value from two options
+@pytest.mark.parametrize(("model", "option", "value", "field"), [
+    ("axle", "--alpha", "0.3", "alpha"),
+    ("bicycle", "--beta", "0.1", "beta"),
+    ("bicycle", "--spacing", "4", "spacing_m"),
+])
+def test_a_sweep_field_given_by_its_option_and_by_set_is_refused(
+        road: Path, model: str, option: str, value: str, field: str) -> None:
+    # --set alpha=0.2,0.4 silently replaced --alpha 0.3
+    line = one_error(invoke("sweep", road, "--model", model, "--speed", "80", option, value,
+                            "--set", f"{field}=0.2,0.4" if field != "spacing_m" else
+                            f"{field}=3,5"))
+    assert f"--set {field}" in line and option in line

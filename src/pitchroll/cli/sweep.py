@@ -116,7 +116,11 @@ def command(
         grid["spacing_m"] = range_values(spacing_spec, "--spacing")
         for spacing in grid["spacing_m"]:  # the one check of analyze's --spacing
             resolve_spacing(model, spacing)
+    options = {"beta": "--beta", "alpha": "--alpha", "spacing_m": "--spacing"}
     for name, values in parse_sets(extra).items():
+        if name in grid:  # --alpha and --set alpha=...: one would be dropped without a word
+            raise OptionError(f"--set {name}: {options[name]} gives {name} too; give its "
+                              "values once")
         refuse_inapplicable(model, **{name: values})
         if model == "quarter" and name.endswith("_2"):
             raise OptionError(f"--set {name} does not apply to --model quarter: the quarter car "

@@ -289,3 +289,40 @@ def test_a_sweep_field_given_by_its_option_and_by_set_is_refused(
                             "--set", f"{field}=0.2,0.4" if field != "spacing_m" else
                             f"{field}=3,5"))
     assert f"--set {field}" in line and option in line
+
+
+# --------------------------------------------------- the line names the option or the file
+def test_synth_names_the_option_of_a_coarse_dx_and_of_the_waviness(tmp_path: Path) -> None:
+    # "frequency band 0.01-5e-07 cycles/m is empty" and "waviness w must be in (0, 10)"
+    # named no option
+    out = tmp_path / "r.csv"
+    line = one_error(invoke("synth", "--class", "B", "--length", "1e10", "--dx", "1e6",
+                            "--out", out))
+    assert line.startswith("pitchroll: error: --dx:") and "< 50 m" in line
+    line = one_error(invoke("synth", "--class", "B", "--length", "100", "--dx", "0.1",
+                            "--waviness", "1e6", "--out", out))
+    assert line.startswith("pitchroll: error: --waviness:") and "(0, 10)" in line
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(("option", "value"), [("--terminal-serviceability", "4.2"),
+                                               ("--structural-number", "25")])
+def test_damage_names_the_aashto_option(road: Path, option: str, value: str) -> None:
+    line = one_error(invoke("damage", road, "--speed", "80", "--model", "axle", option, value))
+    assert f"option {option}:" in line
+
+
+@pytest.mark.parametrize("args", [
+    ("response", "", "--pressure", "7e5", "--radius", "0.15", "--wheel", "0,0",
+     "--point", "0,0,0.1"),
+    ("life", "ROAD", "--structure", "", "--out", "OUT"),
+    ("fleet", "ROAD", "--fleet", "", "--out", "OUT"),
+])
+def test_an_empty_structure_or_fleet_name_is_called_empty(road: Path, tmp_path: Path,
+                                                          args: tuple[str, ...]) -> None:
+    # '' became Path('.'): ".: is a directory, not a structure TOML file"
+    given = [str(road) if a == "ROAD" else str(tmp_path / "out") if a == "OUT" else a
+             for a in args]
+    line = one_error(invoke(*given))
+    assert "name is empty ('' given)" in line and ".:" not in line
+    assert not (tmp_path / "out").exists()

@@ -117,6 +117,15 @@ def command(
     from pitchroll.pavement.damage.power_law import check_exponent
 
     check_exponent(exponent, "option --exponent")
+    from pitchroll.pavement.damage.aashto import STANDARD_AXLE_N, aashto_lef
+
+    try:  # the Guide's ranges, said with the option before anything is solved
+        aashto_lef(STANDARD_AXLE_N, structural_number=structural_number,
+                   terminal_serviceability=terminal_serviceability)
+    except OptionError as exc:
+        option = ("--structural-number" if str(exc).startswith("structural number")
+                  else "--terminal-serviceability")
+        raise OptionError(f"option {option}: {exc}") from None
     from pitchroll.pavement.damage.payload import payload_problem
 
     problem = payload_problem(payload_factor, payload_fraction)

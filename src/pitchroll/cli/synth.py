@@ -10,6 +10,8 @@ from pitchroll.base.files import quoted
 from pitchroll.cli._common import fail, handle_errors
 from pitchroll.cli.iri import parse_number
 
+#: --waviness must lie below this [-] (:func:`pitchroll.road.synthetic.synthesize`'s range).
+MAX_WAVINESS = 10.0
 #: Most digits of a ``--seed`` [-]: Python's own limit on converting text to an integer.
 MAX_SEED_DIGITS = 4300
 
@@ -61,6 +63,7 @@ def command(
     from pitchroll.road.profile import MIN_SAMPLES
     from pitchroll.road.synthetic import (
         COHERENCE_MODELS,
+        DEFAULT_MIN_FREQUENCY,
         DEFAULT_TRACK_WIDTH_M,
         GD_N0_RANGE_M3,
         synthesize,
@@ -77,6 +80,8 @@ def command(
     if gd0_m3 is not None and not low <= gd0_m3 <= high:
         fail(f"--gd0: got {gd0!r} m^3; allowed: {low:g}-{high:g} m^3 (classes A-H: 1.6e-05-0.26)")
     w = parse_number(waviness, "--waviness", positive=True)
+    if w is not None and not w < MAX_WAVINESS:  # the library's range, said with the option
+        fail(f"--waviness: got {waviness!r}; allowed: a number in (0, {MAX_WAVINESS:g})")
     length_m = parse_number(length, "--length", positive=True)
     dx_m = parse_number(dx, "--dx", positive=True)
     width_m = parse_number(track_width, "--track-width", positive=True)
@@ -90,6 +95,9 @@ def command(
     assert length_m is not None and dx_m is not None
     # before anything is allocated (length / dx may even overflow to inf)
     check_samples(length_m / dx_m + 1, f"--length {length_m:g} m at --dx {dx_m:g} m", OptionError)
+    if 0.5 / dx_m <= DEFAULT_MIN_FREQUENCY:  # no wavelength of the band is sampled
+        fail(f"--dx: got {dx!r} m; allowed: < {0.5 / DEFAULT_MIN_FREQUENCY:g} m (the road's "
+             f"waves start at {1 / DEFAULT_MIN_FREQUENCY:g} m, and a wave needs two samples)")
     if round(length_m / dx_m) + 1 < MIN_SAMPLES:
         fail(
             f"--length: {length_m:g} m at --dx {dx_m:g} m is too short; allowed: "

@@ -492,6 +492,9 @@ def load_structure(path_or_preset: str | Path | Structure) -> Structure:
     if isinstance(path_or_preset, Structure):
         return path_or_preset
     spec = str(path_or_preset)
+    if not spec:  # Path("") is "." and would be called a folder
+        raise StructureError("the structure name is empty ('' given): name a structure TOML "
+                             f"file or a preset ({', '.join(preset_names())})")
     p = Path(spec)
     if not p.exists() and spec in preset_names():
         data = read_toml(preset_path(spec), "structure", StructureError)

@@ -611,6 +611,8 @@ def load_fleet(path: str | Path) -> Fleet:
     >>> round(sum(c.weight * c.speed_m_s for c in semi.cases) / semi.weight * 3.6, 9)
     82.0
     """
+    if not os.fspath(path):  # Path("") is "." and would be called a folder
+        raise VehicleError("the fleet file name is empty ('' given): name a fleet TOML file")
     p = Path(path)
     # regular file, size, encoding, nesting checked before parsing (a FIFO hung, /dev/zero
     # filled the memory, deep nesting overflowed the parser)

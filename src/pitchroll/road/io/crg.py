@@ -530,8 +530,8 @@ def read_crg(
         if not (np.isfinite(offset) and v[0] - _TOL <= offset <= v[-1] + _TOL):
             raise ProfileError(
                 f"{p}: {label} track offset v = {offset:+.3f} m lies outside the surface "
-                f"(long sections span v = {v[0]:+.3f} to {v[-1]:+.3f} m); choose offsets_m "
-                "inside it"
+                f"(long sections span v = {v[0]:+.3f} to {v[-1]:+.3f} m); choose offsets "
+                "inside it (offsets_m, --crg-offsets)"
             )
         z = _cut(surface.grid, surface.v, offset) + base + surface.dz
         if surface.has_bank:
@@ -542,8 +542,8 @@ def read_crg(
                 raise ProfileError(
                     f"{p}: the {label} track at v = {offset:+.3f} m has {b - a} missing (NaN) "
                     f"heights at u = {u[a]:g}-{u[b - 1]:g} m ({where} of the surface); at most "
-                    f"{max_gap_samples} inside the track may be bridged; choose offsets_m where "
-                    "the surface was measured"
+                    f"{max_gap_samples} inside the track may be bridged; choose offsets "
+                    "where the surface was measured (offsets_m, --crg-offsets)"
                 )
         tracks.append(z)
 

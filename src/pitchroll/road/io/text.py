@@ -6,10 +6,11 @@ decimal comma (``1,25;0,0041``) and is read so (recorded in the metadata). Empty
 fields (and ``nan``) are missing values (bridged if short, see below). An optional header
 row (a first row whose fields are not all numbers); ``#`` starts a comment.
 Units: metres by default; ``units="mm"`` (or a header name ending in ``_mm``, or
-``left [mm]``, ``left (mm)``; quotes around a name dropped) scales the elevations, ``distance_units`` (or a distance header such as ``distance_ft``)
-the distances. A unit given that the header contradicts, or elevation columns of different
-units, or a header in a unit of length not taken here (``distance_km``), are refused: the
-number would otherwise be off by the ratio of the two units.
+``left [mm]``, ``left (mm)``; quotes around a name dropped) scales the elevations,
+``distance_units`` (or a distance header such as ``distance_ft``) the distances. A unit
+given that the header contradicts, elevation columns of different units, and a header in
+a unit of length not taken here (``distance_km``) are refused: the number would otherwise
+be off by the ratio of the two units.
 Irregular stations are resampled (see
 :meth:`pitchroll.road.profile.RoadProfile.from_samples`).
 

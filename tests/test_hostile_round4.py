@@ -326,3 +326,42 @@ def test_an_empty_structure_or_fleet_name_is_called_empty(road: Path, tmp_path: 
     line = one_error(invoke(*given))
     assert "name is empty ('' given)" in line and ".:" not in line
     assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------ the life's tables bounded first
+THIN_STIFF_ON_SOFT = """[pavement]
+[[pavement.layer]]
+thickness = 0.001
+modulus = 1e12
+poisson = 0.2
+interface = "frictionless"
+[[pavement.layer]]
+modulus = 1e5
+poisson = 0.49
+"""
+
+
+def test_the_life_tables_of_a_thin_stiff_layer_are_bounded_before_they_are_built(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # 1 mm of 1e12 Pa on 1e5 Pa (both in range) took minutes per table without a word: here
+    # the limit is lowered to what one table of it takes, so the run is refused in one line
+    from pitchroll.base import limits
+
+    one = synthesize(40.0, 0.05, iso_class="B", seed=5, band_cycles_per_m=(0.05, 2.0))
+    road = tmp_path / "one.csv"
+    write_profile(one.with_tracks(one.elevation_m[:1], "left"), road)
+    structure = tmp_path / "h.toml"
+    structure.write_text(THIN_STIFF_ON_SOFT)
+    monkeypatch.setattr(limits, "MAX_WORK_SECONDS", 10.0)
+    line = one_error(invoke("life", road, "--structure", structure, "--out",
+                            tmp_path / "out", "-q"))
+    assert "response tables" in line and "limit is" in line
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_life_tables_of_a_real_pavement_pass_the_bound() -> None:
+    from pitchroll.pavement.influence import check_table_work, response_model
+    from pitchroll.pavement.structure import load_structure
+
+    seconds = check_table_work(response_model(load_structure("thin")), 3, 0.15)
+    assert 0.0 < seconds < 60.0

@@ -204,6 +204,33 @@ def influence_table(model: ResponseModel, *, pressure_Pa: float | None = None,
                           pressure_Pa=pressure_Pa, radius_m=radius_m, _splines=splines)
 
 
+def check_table_work(model: ResponseModel, tables: int, radius_m: float,
+                     r_max_m: float | None = None) -> float:
+    """Refuse, before they are built, influence tables whose response evaluations would take
+    more than :data:`pitchroll.base.limits.MAX_WORK_SECONDS` (and say those above a minute):
+    one evaluation (both depths, the table's radial grid, a load of `radius_m`) is timed, and
+    a table of a tire pressure takes ``TABLE_LOADS - 1`` of them. A very thin, stiff first
+    layer on soft soil (1 mm of 1e12 Pa on 1e5 Pa) needs a hundred times the quadrature
+    nodes of a real pavement: minutes per table, unannounced before.
+
+    Returns
+    -------
+    float
+        The estimate [s] of the `tables` tables.
+    """
+    import time
+
+    from pitchroll.base.limits import check_seconds
+
+    r = _r_grid(r_max_m or max(4.0, 8.0 * model.rutting_depth_m))
+    start = time.perf_counter()
+    for z in (model.fatigue_depth_m, model.rutting_depth_m):
+        model.axisymmetric(radius_m, 1.0, r, np.full(r.shape, z))
+    seconds = (time.perf_counter() - start) * (TABLE_LOADS - 1) * tables
+    return check_seconds(seconds, f"structure {model.name}: the response tables ({tables} tire "
+                         f"pressure(s) x {TABLE_LOADS - 1} loads)")
+
+
 def response_model(structure: object) -> ResponseModel:
     """The :class:`ResponseModel` of a pavement structure
     (:func:`pitchroll.pavement.structure.load_structure`): its Burmister response

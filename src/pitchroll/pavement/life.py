@@ -65,6 +65,7 @@ from numpy.typing import NDArray
 from pitchroll.base.errors import OptionError
 from pitchroll.pavement.contacts import (
     CONTACT_MODES,
+    DEFAULT_CONTACT_RADIUS_M,
     PassageTires,
     Tire,
     check_contact,
@@ -74,7 +75,12 @@ from pitchroll.pavement.contacts import (
 from pitchroll.pavement.cycles import Cycles, history_damage
 from pitchroll.pavement.fleet.cases import FleetRun
 from pitchroll.pavement.fleet.statistics import common_range
-from pitchroll.pavement.influence import InfluenceTable, ResponseModel, influence_table
+from pitchroll.pavement.influence import (
+    InfluenceTable,
+    ResponseModel,
+    check_table_work,
+    influence_table,
+)
 from pitchroll.pavement.strain_map import KINDS, HistoryPlan, history_plan, sequences
 from pitchroll.pavement.transfer import FATIGUE_MODELS, PowerLaw, damage_law, rutting_law
 
@@ -201,6 +207,8 @@ def response_tables(model: ResponseModel, tires: Sequence[PassageTires], contact
     if contact == "fixed-radius":
         return {None: influence_table(model, radius_m=radius_m)}
     pressures = sorted({t.pressure_Pa for pt in tires for t in pt.tires})
+    # the work bounded before it starts: timed on one load, refused past the limit
+    check_table_work(model, len(pressures), DEFAULT_CONTACT_RADIUS_M)
     return {p: influence_table(model, pressure_Pa=p, max_tire_load_N=max_wheel_load_N)
             for p in pressures}
 

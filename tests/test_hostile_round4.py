@@ -365,3 +365,16 @@ def test_the_life_tables_of_a_real_pavement_pass_the_bound() -> None:
 
     seconds = check_table_work(response_model(load_structure("thin")), 3, 0.15)
     assert 0.0 < seconds < 60.0
+
+
+def test_suspension_test_of_an_axle_too_stiff_to_integrate_names_the_axle(
+        tmp_path: Path) -> None:
+    # "nonlinear: the integrator's sub-grid ..." named neither the file, the axle nor a field
+    from importlib import resources
+
+    text = resources.files("pitchroll.data").joinpath("vehicles/vbi2d-2a3-3d.toml").read_text()
+    vehicle = tmp_path / "v.toml"
+    vehicle.write_text(text.replace("suspension_damping = 1.0e3", "suspension_damping = 1.0e9",
+                                    1))
+    line = one_error(invoke("suspension-test", vehicle, "--axle", "1"))
+    assert str(vehicle) in line and "axle 1" in line and "suspension_damping" in line

@@ -32,7 +32,7 @@ def command(vehicle: str, axle: int | None, as_json: bool, plot_path: str | None
     check_outputs([("--plot", plot_path)])
     v = st.load_tested(vehicle)  # a two-contact vehicle refused as such
     axles = [axle] if axle is not None else st.tested_axles(v)
-    tests = [st.run(v, a) for a in axles]
+    tests = [st.run(v, a, where=vehicle) for a in axles]
     if plot_path is not None:
         from pitchroll.outputs.plots import save_figure
         from pitchroll.outputs.suspension_plots import suspension_test_figure

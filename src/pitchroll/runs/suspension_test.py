@@ -420,14 +420,24 @@ def tested_axles(vehicle: AssembledVehicle) -> list[int]:
     return out
 
 
-def run(vehicle: AssembledVehicle | WholeVehicle, axle: int = 1) -> AnnexIITest:
+def run(vehicle: AssembledVehicle | WholeVehicle, axle: int = 1,
+        where: str | None = None) -> AnnexIITest:
     """The virtual Annex II test of `axle` (1-based): with and without dampers, the
-    verdict (module docstring)."""
+    verdict (module docstring). `where` (the file or preset given) names the vehicle in a
+    refusal; by default its name."""
     v = vehicle if isinstance(vehicle, AssembledVehicle) else assemble(vehicle)
     desc_on, group = tested_mass(v, axle, dampers=True)
     desc_off, _ = tested_mass(v, axle, dampers=False)
-    on = transient(desc_on)
-    off = transient(desc_off)
+    try:
+        on = transient(desc_on)
+        off = transient(desc_off)
+    except OptionError as exc:  # the sub-grid's limit, said of the axle and its fields
+        if "integrator's sub-grid" not in str(exc):
+            raise
+        raise OptionError(
+            f"{where or v.description.name}: axle {axle}: too stiff to integrate at the test's "
+            f"{SPEED_M_S * 3.6:g} km/h ({exc}); check its suspension_stiffness, "
+            "suspension_damping, tire_stiffness, tire_damping and unsprung_mass") from None
     f_on, d_on = on.decay.frequency_hz, on.decay.damping_ratio_directive
     d_off = off.decay.damping_ratio_directive
     checks = {

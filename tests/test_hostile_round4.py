@@ -378,3 +378,32 @@ def test_suspension_test_of_an_axle_too_stiff_to_integrate_names_the_axle(
                                     1))
     line = one_error(invoke("suspension-test", vehicle, "--axle", "1"))
     assert str(vehicle) in line and "axle 1" in line and "suspension_damping" in line
+
+
+def test_a_local_cluster_that_cannot_start_its_workers_is_one_line(
+        road: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # where no worker process can start (here: as another user, the Python itself not
+    # runnable again), distributed's "RuntimeError: Nanny failed to start." was a traceback
+    from pitchroll.runs.batch import cluster
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise RuntimeError("Nanny failed to start.")
+
+    monkeypatch.setattr(cluster, "_local_cluster", refuse)
+    line = one_error(invoke("batch", road, "--speed", "80", "--model", "quarter", "--out",
+                            tmp_path / "out", "--workers", "2", "-q"))
+    assert "--workers 2" in line and "could not start its worker processes" in line
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_a_python_this_user_cannot_run_again_is_said_before_any_worker(
+        road: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # each worker and multiprocessing's resource tracker failed to start with a traceback
+    from pitchroll.runs.batch import cluster
+
+    real = os.access
+    monkeypatch.setattr(cluster.os, "access", lambda path, mode: False
+                        if os.fspath(path) == sys.executable else real(path, mode))
+    line = one_error(invoke("batch", road, "--speed", "80", "--model", "quarter", "--out",
+                            tmp_path / "out", "--workers", "2", "-q"))
+    assert "--workers 2" in line and "may not run" in line

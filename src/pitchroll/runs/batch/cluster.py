@@ -262,7 +262,6 @@ def open_client(
 def _open_client(
     workers: int | None, scheduler: str | None, timeout_s: float
 ) -> Iterator[Client]:
-    import logging
 
     import dask
     from distributed import Client, LocalCluster
@@ -306,25 +305,28 @@ def _open_client(
         "distributed.scheduler.allowed-failures": ALLOWED_FAILURES,
         "distributed.client.scheduler-info-interval": f"{SCHEDULER_INFO_INTERVAL_S}s",
     }
+    import sys
+
+    if sys.executable and not os.access(sys.executable, os.X_OK):
+        # every worker process (and multiprocessing's resource tracker) runs it again: their
+        # failures to start printed tracebacks of their own
+        raise OptionError(f"--workers {n}: the worker processes would run "
+                          f"{shown(sys.executable)}, which this user may not run; run "
+                          "pitchroll with a Python this user can start")
     _collect_half_made_clients()
     # every file Dask makes (the workers' spill and locks, the nannies' and scheduler's
     # "dask-scratch-space") goes into a temporary folder pitchroll removes at the end
     with tempfile.TemporaryDirectory(prefix="pitchroll-dask-") as tmp, \
             dask.config.set({**settings, "temporary-directory": tmp}):
-        cluster = LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            # the scheduler's HTTP server (health, metrics) starts even without the
-            # dashboard; a free port avoids a warning when 8787 is taken
-            scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
-            local_directory=tmp,
-            # the workers share this terminal: after Ctrl-C on a loaded machine they still
-            # logged heartbeat errors (ERROR) beside pitchroll's one line; what they fail at
-            # reaches the client as an exception (KilledWorker, a failed task) anyway
-            silence_logs=logging.CRITICAL,
-        )
+        try:
+            cluster = _local_cluster(LocalCluster, n, tmp)
+        except RuntimeError as exc:  # "Nanny failed to start.": no worker process could run
+            _collect_half_made_clients()
+            raise OptionError(
+                f"--workers {n}: the local Dask cluster could not start its worker processes "
+                f"({error_text(exc)}); this process may not start others (a sandbox, a "
+                "process limit, a Python it cannot run again)"
+            ) from None
         try:
             client = Client(cluster, set_as_default=False)
             try:
@@ -335,6 +337,27 @@ def _open_client(
                 client.close()
         finally:
             cluster.close()
+
+
+def _local_cluster(local_cluster: Any, n: int, tmp: str) -> Any:
+    """The embedded LocalCluster of `n` single-threaded worker processes, its files in
+    `tmp`."""
+    import logging
+
+    return local_cluster(
+        n_workers=n,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        # the scheduler's HTTP server (health, metrics) starts even without the
+        # dashboard; a free port avoids a warning when 8787 is taken
+        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+        local_directory=tmp,
+        # the workers share this terminal: after Ctrl-C on a loaded machine they still
+        # logged heartbeat errors (ERROR) beside pitchroll's one line; what they fail at
+        # reaches the client as an exception (KilledWorker, a failed task) anyway
+        silence_logs=logging.CRITICAL,
+    )
 
 
 class Watchdog:

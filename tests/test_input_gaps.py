@@ -231,3 +231,28 @@ def test_an_unawaited_coroutine_after_ctrl_c_is_not_a_users_warning(capsys) -> N
     assert capsys.readouterr().err == ""
     _show_warning(RuntimeWarning("something else"), RuntimeWarning, "x.py", 1)
     assert capsys.readouterr().err == "pitchroll: warning: something else\n"
+
+
+def test_a_batch_of_a_folder_skips_pitchrolls_own_outputs_there(tmp_path: Path) -> None:
+    """Round four: a batch of a folder that holds an earlier batch's output read its
+    results.csv and errors.csv as roads (each an error row). pitchroll's own output folders
+    (a batch's run file, a report's manifest) are no inputs; a folder of nothing else is
+    refused in one line that says so."""
+    import csv
+
+    roads = tmp_path / "roads"
+    roads.mkdir()
+    _profile(roads / "a.csv", "distance_m,elevation_m", dx=0.1)
+    opts = ["--speed", "80", "--model", "quarter", "--quiet"]
+    first = invoke("batch", roads, "--out", roads / "run1", *opts)
+    assert first.exit_code == 0, first.output
+    assert (roads / "run1" / "results.csv").is_file()
+    second = invoke("batch", roads, "--out", tmp_path / "run2", *opts)
+    assert second.exit_code == 0, second.output
+    with open(tmp_path / "run2" / "errors.csv", newline="") as fh:
+        assert list(csv.reader(fh))[1:] == []
+    with open(tmp_path / "run2" / "results.csv", newline="") as fh:
+        rows = [r for r in csv.DictReader(fh) if r.get("profile", "").endswith(".csv")]
+    assert {Path(r["profile"]).name for r in rows} == {"a.csv"}
+    line = one_error(invoke("batch", roads / "run1", "--out", tmp_path / "run3", *opts))
+    assert "only pitchroll's own output folders" in line

@@ -147,8 +147,13 @@ def expand_inputs(
         if not resolved:
             allowed = ", ".join(sorted(suffixes))
             what = "no such file or folder" if not glob.has_magic(text) else "no match"
-            if matched:
+            inside_out = skip is not None and p.is_dir() and (
+                p.resolve() == skip or skip in p.resolve().parents)
+            if matched or inside_out:
                 what = f"only files inside --out {shown(exclude or '')}"
+            elif p.is_dir() and any(q.suffix.lower() in suffixes and q.is_file()
+                                    and _in_own_output(q, p) for q in p.rglob("*")):
+                what = "only pitchroll's own output folders (a batch's, a report's ...)"
             raise OptionError(
                 f"{shown(text)}: no profile files matched ({what}; suffixes {allowed})"
             )
@@ -187,7 +192,27 @@ def _is_profile(path: Path, suffixes: set[str], relative_to: Path) -> bool:
         parts = (path.name,)
     if any(part.startswith(".") for part in parts):
         return False
-    return path.suffix.lower() in suffixes and path.is_file()
+    if path.suffix.lower() not in suffixes or not path.is_file():
+        return False
+    return not _in_own_output(path, relative_to)
+
+
+def _in_own_output(path: Path, root: Path) -> bool:
+    """Whether `path`, found below the folder `root`, lies in one of pitchroll's own output
+    folders there (a batch's, marked by its run file; a report's, fleet's, life's or demo's,
+    by their manifest): their tables and figure data are no profiles (round four: a batch of
+    a folder holding an earlier batch read its results.csv and errors.csv as roads)."""
+    from pitchroll.base.files import FOLDER_MANIFEST
+    from pitchroll.runs.batch.parameters import RUN_FILE
+
+    folder = path.parent
+    inside = folder == root or root in folder.parents
+    while True:
+        if (folder / RUN_FILE).is_file() or (folder / FOLDER_MANIFEST).is_file():
+            return True
+        if not inside or folder == root or folder.parent == folder:
+            return False
+        folder = folder.parent
 
 
 def groups_of(paths: Sequence[str], size: int) -> list[list[str]]:

@@ -256,3 +256,13 @@ def test_a_batch_of_a_folder_skips_pitchrolls_own_outputs_there(tmp_path: Path) 
     assert {Path(r["profile"]).name for r in rows} == {"a.csv"}
     line = one_error(invoke("batch", roads / "run1", "--out", tmp_path / "run3", *opts))
     assert "only pitchroll's own output folders" in line
+
+
+def test_a_report_whose_vehicle_runs_on_no_profile_is_refused(tmp_path: Path) -> None:
+    """Round four: a 3-D vehicle's report of one-track profiles only was written, exit 0, its
+    "not run" in the HTML notes alone (``analyze`` refuses the same case)."""
+    one = _profile(tmp_path / "one.csv", "distance_m,elevation_m", n=800)
+    line = one_error(invoke("report", one, "--vehicle", "vbi2d-2a3-3d", "--speed", "80",
+                            "--out", tmp_path / "rep"))
+    assert "runs on any of its profiles" in line and "2 wheel paths" in line
+    assert not (tmp_path / "rep").exists()

@@ -684,6 +684,24 @@ def read_profile_file(path: str, units: str | None = None) -> Any:
         return read_conditioned(path, units=units, **profile_reading())
 
 
+def read_profile_files(paths: Any, units: str | None = None
+                       ) -> tuple[list[Any], list[list[str]]]:
+    """Every profile of `paths` read (:func:`read_profile_file`) before any of their
+    warnings is said (a window that misses a later one is one error line), and what
+    reading each said (its warnings' lines, for a summary)."""
+    roads: list[Any] = []
+    said: list[list[str]] = []
+    with held_warnings():
+        for p in paths:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                roads.append(read_profile_file(p, units))
+            for w in caught:
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            said.append([str(w.message) for w in caught])
+    return roads, said
+
+
 def say_interrupted(summary: Any, outdir: str, unit: str = "files") -> None:
     """The one line after Ctrl-C in a batch, from the running summary (None: nothing was
     finished): whether everything was written (then there is nothing to resume), whether only

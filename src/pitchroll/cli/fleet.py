@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 from typing import Any
 
@@ -15,12 +14,11 @@ from pitchroll.cli._common import (
     cap_workers,
     emit_json,
     handle_errors,
-    held_warnings,
     profile_options,
     profile_reading,
     progress_bars,
     quiet_option,
-    read_profile_file,
+    read_profile_files,
 )
 
 BOUNDARY_CHOICE = click.Choice(["closed", "lead-in", "periodic"])
@@ -146,17 +144,8 @@ def command(profiles: tuple[str, ...], fleet_path: str | None, out_dir: str, exp
     check_output_folder(out)
     fleet = fleet_for(fleet_path, []) if fleet_path is not None else None
     check_outputs(folders=[("--out", out_dir)], inputs=inputs)  # + its vehicles
-    roads, said = [], []
-    # every profile read before any warning is said: a window that misses a later one
-    # is one error line
-    with held_warnings():
-        for p in profiles:  # all before any solving; what reading said goes in the summary
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
-                roads.append(read_profile_file(p, units))
-            for w in caught:
-                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-            said.append([str(w.message) for w in caught])
+    # every profile read before any solving, and before any warning is said
+    roads, said = read_profile_files(profiles, units)
     if fleet is None:
         fleet = fleet_for(None, roads)
     footprint = footprint_from_context()

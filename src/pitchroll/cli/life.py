@@ -3,7 +3,6 @@ dynamic against static (:mod:`pitchroll.pavement.life`)."""
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 from typing import Any
 
@@ -14,11 +13,10 @@ from pitchroll.base.numbers import NUMBER
 from pitchroll.cli._common import (
     emit_json,
     handle_errors,
-    held_warnings,
     profile_options,
     progress_bars,
     quiet_option,
-    read_profile_file,
+    read_profile_files,
 )
 from pitchroll.cli.fleet import (
     fleet_file_option,
@@ -96,17 +94,8 @@ def command(profiles: tuple[str, ...], fleet_path: str | None, structure_spec: s
                           "[[fleet.vehicle]] a count, not a share")
     structure = load_structure(structure_spec)
     model = response_model(structure)
-    roads, said = [], []
-    # every profile read before any warning is said: a window that misses a later one
-    # is one error line
-    with held_warnings():
-        for p in profiles:  # all read before any solving
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
-                roads.append(read_profile_file(p, units))
-            for w in caught:
-                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-            said.append([str(w.message) for w in caught])
+    # every profile read before any solving, and before any warning is said
+    roads, said = read_profile_files(profiles, units)
     if fleet is None:  # the bundled example fleet (counts per day) for the roads' tracks
         fleet = fleet_for(None, roads)
     footprint = footprint_from_context()

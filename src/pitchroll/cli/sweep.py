@@ -12,11 +12,10 @@ from pitchroll.cli._common import (
     boundary_option,
     emit_json,
     handle_errors,
-    held_warnings,
     profile_options,
     progress_bars,
     quiet_option,
-    read_profile_file,
+    read_profile_files,
     refuse_inapplicable,
     resolve_spacing,
     show_progress,
@@ -143,8 +142,7 @@ def command(
         points *= len(values)
     check_grid(points, "the sweep grid (profiles x speeds x every swept value)")  # before reading
     vehicle = sweep_vehicle_for(vehicle_spec, model)
-    with held_warnings():  # all read before any is said: a window missing one is one line
-        roads = [read_profile_file(p, units) for p in profiles]
+    roads = read_profile_files(profiles, units)[0]  # all read before any warning is said
     with progress_bars(quiet):
         result = run_sweep(roads, vehicle, model, speeds, grid,
                            spacing_m=resolve_spacing(model, None), boundary=boundary,

@@ -258,11 +258,14 @@ def test_a_batch_of_a_folder_skips_pitchrolls_own_outputs_there(tmp_path: Path) 
     assert "only pitchroll's own output folders" in line
 
 
-def test_a_report_whose_vehicle_runs_on_no_profile_is_refused(tmp_path: Path) -> None:
-    """Round four: a 3-D vehicle's report of one-track profiles only was written, exit 0, its
-    "not run" in the HTML notes alone (``analyze`` refuses the same case)."""
+def test_a_report_whose_vehicle_runs_on_no_profile_says_so(tmp_path: Path) -> None:
+    """Round four: a 3-D vehicle's report of one-track profiles only said its "not run" in
+    the HTML notes alone. The report (the roads' roughness) is still written, as designed
+    (tests/test_whole_vehicle_commands.py), and the command says why it holds no loads."""
     one = _profile(tmp_path / "one.csv", "distance_m,elevation_m", n=800)
-    line = one_error(invoke("report", one, "--vehicle", "vbi2d-2a3-3d", "--speed", "80",
-                            "--out", tmp_path / "rep"))
-    assert "runs on any of its profiles" in line and "2 wheel paths" in line
-    assert not (tmp_path / "rep").exists()
+    done = invoke("report", one, "--vehicle", "vbi2d-2a3-3d", "--speed", "80",
+                  "--out", tmp_path / "rep")
+    assert done.exit_code == 0, done.output
+    said = [ln for ln in done.stderr.splitlines() if "runs on any of its profiles" in ln]
+    assert len(said) == 1 and "2 wheel paths" in said[0] and "roads only" in said[0]
+    assert (tmp_path / "rep" / "index.html").is_file()

@@ -296,8 +296,11 @@ def test_report_picks_the_whole_vehicle_for_each_road(tmp_path: Path) -> None:
                                      "vbi2d-2a3-3d"]
     assert len(table) == (2 + 1 + 5) + (2 + 2 + 1 + 10)
     assert "<h2>Dynamic load coefficient" in page.read_text()  # the two-contact part stays
-    # a 3-D vehicle alone on a one-track road: a note, no rows
-    page = write_report([one], "vbi2d-2a3-3d", tmp_path / "r3", SPEED)
+    # a 3-D vehicle alone on a one-track road: a note, no rows, and said
+    from pitchroll.base.errors import PitchrollWarning
+
+    with pytest.warns(PitchrollWarning, match="runs on any of its profiles"):
+        page = write_report([one], "vbi2d-2a3-3d", tmp_path / "r3", SPEED)
     assert "not run (2 wheel paths, the road has 1 track(s))" in page.read_text()
 
 

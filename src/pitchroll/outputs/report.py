@@ -96,18 +96,20 @@ class RoadReport:
     spectrum: Any = None
 
 
-def _check_some_vehicle_ran(roads: Sequence[RoadReport], descriptions: Sequence[Any]) -> None:
-    """Refuse a report in which no vehicle ran on any road (a 3-D vehicle and one-track
-    profiles only, every road shorter than the vehicle): its sections of loads would be
-    empty, where ``analyze`` refuses the same case (round four: it wrote the report, exit 0,
-    its note in the HTML only). Said before anything is written, naming why."""
+def _say_if_no_vehicle_ran(roads: Sequence[RoadReport], descriptions: Sequence[Any]) -> None:
+    """Say in one line (on top of the report's notes) that no vehicle ran on any road (a 3-D
+    vehicle and one-track profiles only): the report then holds the roads alone (their
+    roughness), and ``analyze`` would refuse the same case (round four: it was said in the
+    HTML notes only)."""
     if any(road.results or road.others for road in roads):
         return
+    from pitchroll.base.warn import emit
+
     why = next((n for road in roads for n in road.other_notes + road.notes
                 if "not run" in n), None)
     names = ", ".join(sorted({str(getattr(d, "name", d)) for d in descriptions}))
-    raise OptionError(f"no vehicle of the report ({names}) runs on any of its profiles"
-                      + (f": {why}" if why else "") + "; give profiles it fits")
+    emit(f"no vehicle of the report ({names}) runs on any of its profiles"
+         + (f" ({why})" if why else "") + ": the report holds the roads only")
 
 
 def write_report(
@@ -274,7 +276,7 @@ def write_report(
             road.notes[:0] = [t for t in told if t not in road.notes  # said once
                               and not any(step in t for step in road.conditioning)]
             roads.append(road)
-        _check_some_vehicle_ran(roads, descriptions)
+        _say_if_no_vehicle_ran(roads, descriptions)
         tmp = make_temporary_folder(target)
         try:
             _write_all(tmp, roads, family, descriptions[0].name, float(speed_m_s), spacing_m,

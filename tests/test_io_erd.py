@@ -130,11 +130,15 @@ def test_distance_channel_forced_and_auto_rule(tmp_path: Path) -> None:
     forced = read_erd(tmp_path / "x.erd", distance_channel=True)
     assert forced.n_tracks == 1 and forced.dx_m == pytest.approx(0.25)
     np.testing.assert_allclose(forced.elevation_m[0], 1.5e-3 * SCAN, atol=1e-12)
-    # DIST but decreasing: the rule does not fire, the option refuses
+    # DIST in metres but decreasing: refused, not read as an elevation channel (it was,
+    # silently: a ramp of metres as a track), unless the reader is told so
     rows = [f"{10 - 0.25 * i:g} {1.5 * i:g}" for i in range(20)]
     lines[2] = "SHORTNAMDIST    Z       "
     write_lines(tmp_path / "d.erd", lines[:6] + rows)
-    assert read_erd(tmp_path / "d.erd").n_tracks == 2
+    with pytest.raises(ProfileError, match=r"d\.erd: channel 1 \('DIST', m\) is named a "
+                                           r"distance but does not increase at scan 2"):
+        read_erd(tmp_path / "d.erd")
+    assert read_erd(tmp_path / "d.erd", distance_channel=False).n_tracks == 2
     with pytest.raises(ProfileError, match=r"d\.erd: distance_channel=True .* strictly increasing"):
         read_erd(tmp_path / "d.erd", distance_channel=True)
 
@@ -345,3 +349,16 @@ def test_utf8_bom_accepted_and_line2_infinities_refused(tmp_path: Path) -> None:
         bad = [lines[0], ",".join(tokens), *lines[2:]]
         with pytest.raises(ProfileError, match=r"line 2: bad format line .*fields 1-5 must be"):
             read_erd(write_lines(tmp_path / f"inf{field}.erd", bad))
+
+
+def test_a_binary_companion_that_is_no_file_is_named(tmp_path: Path) -> None:
+    """Round four: a ``.bin`` that is a folder (or a FIFO, a link loop) was reported as "no
+    companion data file was found"."""
+    header = ["ERDFILEV2.00", "1,20,20,4,1,0.05", "UNITSNAMm", "XUNITS  m", "END"]
+    write_lines(tmp_path / "a.erd", header)
+    (tmp_path / "a.bin").mkdir()
+    with pytest.raises(ProfileError, match=r"a\.bin: is a directory, not a binary ERD data"):
+        read_erd(tmp_path / "a.erd")
+    (tmp_path / "a.bin").rmdir()
+    with pytest.raises(ProfileError, match="no companion data file was found"):
+        read_erd(tmp_path / "a.erd")

@@ -257,6 +257,9 @@ def _binary_companion(p: Path) -> Path:
     for c in candidates:
         if c.is_file():
             return c
+    for c in candidates:  # one there but no regular file (a folder, a FIFO, a link loop)
+        if os.path.lexists(c):
+            return c  # check_regular_file names what it is
     tried = ", ".join(str(c) for c in dict.fromkeys(candidates))
     raise ProfileError(
         f"{p}: data type 1 (binary) but no companion data file was found; tried {tried}"
@@ -399,6 +402,16 @@ def read_erd(
     use_distance = distance_channel
     if use_distance is None:
         use_distance = n_channels >= 2 and _is_distance_channel(names[0], units[0], data[:, 0])
+        named = (n_channels >= 2 and names[0].upper() in DISTANCE_NAMES
+                 and units[0].strip().strip("[]()").strip().lower() in LENGTH_UNITS)
+        if named and not use_distance and data.shape[0] > 1:
+            # a distance channel that goes back would be read as an elevation channel
+            bad = int(np.flatnonzero(~(np.diff(data[:, 0]) > 0))[0])
+            raise ProfileError(
+                f"{data_file}: channel 1 ({names[0]!r}, {units[0].strip()}) is named a "
+                f"distance but does not increase at scan {bad + 2}: correct the distances "
+                "(or read it as an elevation channel with distance_channel=False)"
+            )
     elif use_distance:
         if n_channels < 2:
             raise ProfileError(

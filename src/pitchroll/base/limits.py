@@ -129,7 +129,7 @@ MAX_WORK_SECONDS = 3600.0
 WORK_NOTE_SECONDS = 60.0
 #: Cost of one solve, per solver: (seconds per point, seconds per sample and wheel),
 #: measured in the process on the project's 2-core machines (``benchmarks/bench_estimates.py``
-#: holds each against its runs, 22 Dec 2026: measured / estimated 0.7-1.6 at 2^10-2^17
+#: holds each against its runs, 22 Dec 2026: measured / estimated 0.3-2.1 at 2^10-2^17
 #: samples) and rounded to the fast side, so that an estimate errs towards running:
 #: ``seed-sweep`` one solve of the seed's closed form (a sweep's point or speed; the
 #: two-contact sweep, :func:`pitchroll.runs.sweep.work_seconds`), ``seed-sweep-beta`` each

@@ -85,3 +85,24 @@ def smooth_two_track(
     spec2 = amp * np.exp(2j * np.pi * rng.random(k.size)) * n
     z2 = 0.7 * z1 + 0.3 * np.fft.irfft(spec2, n)
     return RoadProfile(np.vstack([z1, np.roll(z2, shift)]), dx_m=dx, source="smooth")
+
+
+def invoke(*args: object):  # type: ignore[no-untyped-def]
+    """The command line run in the process (click's ``CliRunner``), each argument as text."""
+    from click.testing import CliRunner
+
+    from pitchroll.cli import main
+
+    return CliRunner().invoke(main, [str(a) for a in args])
+
+
+def one_error(result):  # type: ignore[no-untyped-def]
+    """The one line of a CLI run (click's ``CliRunner`` result) refused as bad input: exit
+    status 2, no exception but the exit, stderr exactly one ``pitchroll: error:`` line (no
+    warning before it). Shared by the hostile-input tests."""
+    assert result.exit_code == 2, result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit), \
+        result.exception
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("pitchroll: error:"), result.stderr
+    return lines[0]

@@ -11,28 +11,14 @@ from importlib import resources
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
-from pitchroll.cli import main
+from conftest import invoke, one_error
 from pitchroll.road.io import write_profile
 from pitchroll.road.synthetic import synthesize
 from pitchroll.vehicles.two_contact import preset
 
 DATA = resources.files("pitchroll.data")
 STRUCTURE = Path(str(DATA.joinpath("structures/medium.toml")))
-
-
-def invoke(*args: object):  # type: ignore[no-untyped-def]
-    return CliRunner().invoke(main, [str(a) for a in args])
-
-
-def one_error(result) -> str:  # type: ignore[no-untyped-def]
-    assert result.exit_code == 2, result.output
-    assert "Traceback" not in result.output and result.exception is None or \
-        isinstance(result.exception, SystemExit), result.exception
-    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("pitchroll: error:"), result.stderr
-    return lines[0]
 
 
 @pytest.fixture(scope="module")

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from conftest import one_error
 from pitchroll.base.errors import ProfileError
 from pitchroll.cli import main
 from pitchroll.road.io import read_profile
@@ -31,11 +32,6 @@ def invoke(*args: object, cwd: Path | None = None):  # type: ignore[no-untyped-d
         os.chdir(old)
 
 
-def one_error(result) -> str:  # type: ignore[no-untyped-def]
-    assert result.exit_code == 2, result.output
-    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("pitchroll: error:"), result.stderr
-    return lines[0]
 
 
 def _profile(path: Path, header: str, n: int = 400, gap: int | None = None,
